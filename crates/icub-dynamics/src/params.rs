@@ -1,0 +1,416 @@
+//! Physical parameters of the sagittal iCub, per body segment, in SI units.
+//!
+//! Both legs share the shank, thigh and foot parameters (SPEC section 2), so
+//! the model after a leg relabelling is the same model. The six dynamic links
+//! of report Figure 1 are lumped from these segments by [`crate::Model::new`].
+//!
+//! Files are JSON or TOML with exactly these field names (unknown fields are
+//! errors). The embedded default is the iCub 2.5 (iCubGenova04), lumped from
+//! the robot's public URDF; see `data/icub_sagittal.json` at the repository
+//! root for its provenance and every assumption behind the numbers.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{ParamError, ParamResult};
+
+/// The iCub 2.5 defaults, embedded at compile time.
+const ICUB_V2_5: &str = include_str!("../params/icub_v2_5.toml");
+
+/// Number of actuated joints of the sagittal model.
+pub const NJ: usize = 6;
+
+/// Joint names in coordinate order (SPEC section 2).
+pub const JOINT_NAMES: [&str; NJ] = [
+    "stance_ankle",
+    "stance_knee",
+    "stance_hip",
+    "trunk",
+    "swing_hip",
+    "swing_knee",
+];
+
+/// A leg segment between two joints. Its CoM position is measured from the
+/// segment's upper joint (knee for the shank, hip for the thigh).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LegSegment {
+    /// Mass (kg), > 0.
+    pub mass_kg: f64,
+    /// Joint-to-joint length (m), > 0.
+    pub length_m: f64,
+    /// CoM distance from the upper joint along the segment axis (m).
+    pub com_from_upper_joint_m: f64,
+    /// CoM offset perpendicular to the axis, forward positive with the leg
+    /// hanging straight (m). Used only when `use_com_offsets` is true.
+    #[serde(default)]
+    pub com_forward_m: f64,
+    /// Pitch inertia about the segment CoM (kg m^2), >= 0.
+    pub inertia_kgm2: f64,
+}
+
+/// The pelvis: from the hip pitch axis up to the waist (torso pitch) axis.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Pelvis {
+    pub mass_kg: f64,
+    /// Hip-to-waist length (m).
+    pub length_m: f64,
+    /// CoM distance from the hip along the hip-to-waist line (m).
+    pub com_from_hip_m: f64,
+    /// CoM offset perpendicular to that line, forward positive (m).
+    #[serde(default)]
+    pub com_forward_m: f64,
+    pub inertia_kgm2: f64,
+}
+
+/// Trunk and upper body (torso, arms, head), above the waist.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Trunk {
+    pub mass_kg: f64,
+    /// CoM distance from the waist along the trunk axis (m).
+    pub com_from_waist_m: f64,
+    /// CoM offset perpendicular to the trunk axis, forward positive (m).
+    #[serde(default)]
+    pub com_forward_m: f64,
+    pub inertia_kgm2: f64,
+}
+
+/// A foot. In the dynamics both feet are point masses at their ankles (the
+/// swing foot stays parallel to the ground, report 7.1); the CoM offset and
+/// the sole extents serve balance checks.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Foot {
+    pub mass_kg: f64,
+    /// Foot CoM forward of the ankle axis, foot flat (m).
+    #[serde(default)]
+    pub com_forward_m: f64,
+    /// Foot CoM above the ankle axis, foot flat (m); negative is below.
+    #[serde(default)]
+    pub com_up_m: f64,
+    /// Pitch inertia about the foot CoM (kg m^2); unused by the point-mass model.
+    #[serde(default)]
+    pub inertia_kgm2: f64,
+    /// Height of the ankle axis above the sole (m).
+    pub ankle_height_m: f64,
+    /// Toe: sole extent in front of the ankle axis (m).
+    pub sole_front_m: f64,
+    /// Heel: sole extent behind the ankle axis (m).
+    pub sole_back_m: f64,
+}
+
+/// Per-joint actuator and friction data, in coordinate order (SPEC section 2).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Joints {
+    /// Reflected rotor inertia added to the diagonal of M(q) (kg m^2), >= 0. Default 0.
+    #[serde(default)]
+    pub armature_kgm2: [f64; NJ],
+    /// Viscous friction coefficient (N m s/rad), >= 0. Default 0.
+    #[serde(default)]
+    pub viscous_nms_per_rad: [f64; NJ],
+    /// Coulomb friction torque magnitude (N m), >= 0. Default 0.
+    #[serde(default)]
+    pub coulomb_nm: [f64; NJ],
+    /// Coulomb friction is `fc tanh(qd / v)` with this `v` (rad/s) when > 0, `fc sign(qd)` when 0.
+    #[serde(default)]
+    pub coulomb_smoothing_rad_s: f64,
+    /// Torque limits (N m), > 0, by joint name; an absent joint is unlimited.
+    #[serde(default)]
+    pub torque_limit_nm: TorqueLimits,
+    /// Lower position limits (rad).
+    #[serde(default = "default_min")]
+    pub position_min_rad: [f64; NJ],
+    /// Upper position limits (rad).
+    #[serde(default = "default_max")]
+    pub position_max_rad: [f64; NJ],
+}
+
+/// Torque limit per joint (N m); `None` (absent in TOML, null in JSON) is unlimited.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TorqueLimits {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stance_ankle: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stance_knee: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stance_hip: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trunk: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub swing_hip: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub swing_knee: Option<f64>,
+}
+
+impl TorqueLimits {
+    /// The limits in coordinate order (SPEC section 2).
+    pub fn as_array(&self) -> [Option<f64>; NJ] {
+        [
+            self.stance_ankle,
+            self.stance_knee,
+            self.stance_hip,
+            self.trunk,
+            self.swing_hip,
+            self.swing_knee,
+        ]
+    }
+}
+
+fn default_min() -> [f64; NJ] {
+    [-std::f64::consts::PI; NJ]
+}
+fn default_max() -> [f64; NJ] {
+    [std::f64::consts::PI; NJ]
+}
+
+impl Default for Joints {
+    fn default() -> Self {
+        Joints {
+            armature_kgm2: [0.0; NJ],
+            viscous_nms_per_rad: [0.0; NJ],
+            coulomb_nm: [0.0; NJ],
+            coulomb_smoothing_rad_s: 0.0,
+            torque_limit_nm: TorqueLimits::default(),
+            position_min_rad: default_min(),
+            position_max_rad: default_max(),
+        }
+    }
+}
+
+/// Everything the sagittal model needs, in SI units.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Params {
+    /// Free-text name of the parameter set.
+    #[serde(default)]
+    pub name: String,
+    /// Gravitational acceleration (m/s^2), > 0.
+    pub gravity_m_s2: f64,
+    /// Place each CoM off its link axis by `com_forward_m` (true), or on the
+    /// axis as in the report's model (false, the default).
+    #[serde(default)]
+    pub use_com_offsets: bool,
+    pub shank: LegSegment,
+    pub thigh: LegSegment,
+    pub foot: Foot,
+    pub pelvis: Pelvis,
+    pub trunk: Trunk,
+    #[serde(default)]
+    pub joints: Joints,
+}
+
+impl Params {
+    /// The iCub 2.5 (iCubGenova04) defaults, armature and friction off.
+    pub fn icub() -> Params {
+        // The embedded file is checked by a unit test; failing here is a build defect.
+        Params::from_toml_str(ICUB_V2_5).expect("embedded iCub parameters are valid")
+    }
+
+    /// The iCub defaults with the motors' reflected inertia switched on
+    /// (ankle and knee 0.1367, hip 0.3045 kg m^2; `data/icub_sagittal.json`).
+    pub fn icub_with_armature() -> Params {
+        let mut p = Params::icub();
+        p.joints.armature_kgm2 = ICUB_ARMATURE_KGM2;
+        p
+    }
+
+    /// Parses and validates TOML.
+    pub fn from_toml_str(s: &str) -> ParamResult<Params> {
+        let p: Params = toml::from_str(s).map_err(|e| ParamError::Parse {
+            format: "TOML",
+            message: e.to_string(),
+        })?;
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// Parses and validates JSON.
+    pub fn from_json_str(s: &str) -> ParamResult<Params> {
+        let p: Params = serde_json::from_str(s).map_err(|e| ParamError::Parse {
+            format: "JSON",
+            message: e.to_string(),
+        })?;
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// Reads a `.json` or `.toml` file and validates it.
+    pub fn from_file(path: impl AsRef<Path>) -> ParamResult<Params> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| ParamError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .as_deref()
+        {
+            Some("json") => Params::from_json_str(&text),
+            Some("toml") => Params::from_toml_str(&text),
+            _ => Err(ParamError::UnknownFormat {
+                path: path.display().to_string(),
+            }),
+        }
+    }
+
+    /// TOML text of these parameters (round-trips through [`Params::from_toml_str`]).
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string(self).expect("parameters serialise to TOML")
+    }
+
+    /// JSON text of these parameters.
+    pub fn to_json_string(&self) -> String {
+        serde_json::to_string_pretty(self).expect("parameters serialise to JSON")
+    }
+
+    /// Checks every field: finite; masses, lengths and gravity > 0; inertias,
+    /// armature and friction >= 0; each link has inertia about its proximal
+    /// joint (so M(q) is positive definite); limits ordered.
+    pub fn validate(&self) -> ParamResult<()> {
+        let mut c = Checker::default();
+        c.positive("gravity_m_s2", self.gravity_m_s2);
+        for (seg, s) in [("shank", &self.shank), ("thigh", &self.thigh)] {
+            c.positive(&format!("{seg}.mass_kg"), s.mass_kg);
+            c.positive(&format!("{seg}.length_m"), s.length_m);
+            c.finite(
+                &format!("{seg}.com_from_upper_joint_m"),
+                s.com_from_upper_joint_m,
+            );
+            c.finite(&format!("{seg}.com_forward_m"), s.com_forward_m);
+            c.non_negative(&format!("{seg}.inertia_kgm2"), s.inertia_kgm2);
+        }
+        let f = &self.foot;
+        c.positive("foot.mass_kg", f.mass_kg);
+        c.finite("foot.com_forward_m", f.com_forward_m);
+        c.finite("foot.com_up_m", f.com_up_m);
+        c.non_negative("foot.inertia_kgm2", f.inertia_kgm2);
+        c.non_negative("foot.ankle_height_m", f.ankle_height_m);
+        c.non_negative("foot.sole_front_m", f.sole_front_m);
+        c.non_negative("foot.sole_back_m", f.sole_back_m);
+        let p = &self.pelvis;
+        c.positive("pelvis.mass_kg", p.mass_kg);
+        c.positive("pelvis.length_m", p.length_m);
+        c.finite("pelvis.com_from_hip_m", p.com_from_hip_m);
+        c.finite("pelvis.com_forward_m", p.com_forward_m);
+        c.non_negative("pelvis.inertia_kgm2", p.inertia_kgm2);
+        let t = &self.trunk;
+        c.positive("trunk.mass_kg", t.mass_kg);
+        c.finite("trunk.com_from_waist_m", t.com_from_waist_m);
+        c.finite("trunk.com_forward_m", t.com_forward_m);
+        c.non_negative("trunk.inertia_kgm2", t.inertia_kgm2);
+
+        let j = &self.joints;
+        c.non_negative("joints.coulomb_smoothing_rad_s", j.coulomb_smoothing_rad_s);
+        for i in 0..NJ {
+            c.non_negative(&format!("joints.armature_kgm2[{i}]"), j.armature_kgm2[i]);
+            c.non_negative(
+                &format!("joints.viscous_nms_per_rad[{i}]"),
+                j.viscous_nms_per_rad[i],
+            );
+            c.non_negative(&format!("joints.coulomb_nm[{i}]"), j.coulomb_nm[i]);
+            if let Some(lim) = j.torque_limit_nm.as_array()[i] {
+                c.positive(&format!("joints.torque_limit_nm[{i}]"), lim);
+            }
+            c.finite(
+                &format!("joints.position_min_rad[{i}]"),
+                j.position_min_rad[i],
+            );
+            c.finite(
+                &format!("joints.position_max_rad[{i}]"),
+                j.position_max_rad[i],
+            );
+        }
+        c.done()?;
+        for i in 0..NJ {
+            if j.position_min_rad[i] >= j.position_max_rad[i] {
+                return Err(ParamError::LimitsOrder {
+                    joint: JOINT_NAMES[i],
+                    min: j.position_min_rad[i],
+                    max: j.position_max_rad[i],
+                });
+            }
+        }
+        // A link with no inertia about its proximal joint makes M(q) singular.
+        let about_joint = [
+            (
+                "trunk",
+                t.inertia_kgm2
+                    + t.mass_kg * (t.com_from_waist_m.powi(2) + self.d(t.com_forward_m).powi(2)),
+            ),
+            (
+                "pelvis",
+                p.inertia_kgm2
+                    + p.mass_kg * (p.com_from_hip_m.powi(2) + self.d(p.com_forward_m).powi(2)),
+            ),
+        ];
+        for (seg, i) in about_joint {
+            if i <= 0.0 {
+                return Err(ParamError::Degenerate {
+                    field: seg,
+                    reason: "zero inertia about its proximal joint (inertia_kgm2 = 0 with the CoM on the joint) makes M(q) singular",
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn d(&self, forward_m: f64) -> f64 {
+        if self.use_com_offsets { forward_m } else { 0.0 }
+    }
+}
+
+/// The iCub motors' reflected inertia per joint (kg m^2), in coordinate order;
+/// the torso is driven through a differential, so no single value is given (0).
+pub const ICUB_ARMATURE_KGM2: [f64; NJ] = [0.1367, 0.1367, 0.3045, 0.0, 0.3045, 0.1367];
+
+/// Collects the first invalid field.
+#[derive(Default)]
+struct Checker {
+    err: Option<ParamError>,
+}
+
+impl Checker {
+    fn set(&mut self, e: ParamError) {
+        if self.err.is_none() {
+            self.err = Some(e);
+        }
+    }
+    fn finite(&mut self, field: &str, v: f64) -> bool {
+        if !v.is_finite() {
+            self.set(ParamError::NotFinite {
+                field: field.to_string(),
+                value: v,
+            });
+            return false;
+        }
+        true
+    }
+    fn positive(&mut self, field: &str, v: f64) {
+        if self.finite(field, v) && v <= 0.0 {
+            self.set(ParamError::OutOfRange {
+                field: field.to_string(),
+                value: v,
+                expected: "> 0",
+            });
+        }
+    }
+    fn non_negative(&mut self, field: &str, v: f64) {
+        if self.finite(field, v) && v < 0.0 {
+            self.set(ParamError::OutOfRange {
+                field: field.to_string(),
+                value: v,
+                expected: ">= 0",
+            });
+        }
+    }
+    fn done(self) -> ParamResult<()> {
+        self.err.map_or(Ok(()), Err)
+    }
+}

@@ -1,0 +1,388 @@
+//! Closed-form Lagrangian dynamics of a planar tree of rigid links.
+//!
+//! Every model in this crate (the 6-link sagittal iCub, the triple-rod
+//! pendulum of report section 5.2) is a tree of links moving in one plane.
+//! In absolute link angles `a` the kinetic energy of such a tree has the form
+//!
+//! $$ T = \tfrac12 \sum_{ij} \dot a_i \dot a_j \,\big(P_{ij}\cos(a_i - a_j) + Q_{ij}\sin(a_i - a_j)\big) $$
+//!
+//! with constant `P` (symmetric) and `Q` (antisymmetric) built once from the
+//! masses, lengths and CoM positions. Lagrange's equations then give, with
+//! `S_ij = P_ij sin(a_i - a_j) - Q_ij cos(a_i - a_j)` (antisymmetric),
+//!
+//! $$ M_a(a)\,\ddot a + S(a)\,(\dot a \circ \dot a) + g_a(a) = Q_a $$
+//!
+//! and a Coriolis matrix `C_a = S diag(ȧ)` for which `Ṁ_a - 2 C_a` is
+//! skew-symmetric. Relative joint coordinates enter through the constant map
+//! `a = T q + a0`, so `M = Tᵀ M_a T`, `B = Tᵀ C_a T`, `g = Tᵀ g_a` and the
+//! joint torques are the generalised forces (report eq. 1 and 110).
+//!
+//! Geometry (SPEC section 2): a link with absolute angle `a` points from its
+//! proximal joint along `e(a) = (sin a, cos a)`; `e_perp(a) = de/da = (cos a, -sin a)`.
+//! Link `k` starts at the distal end of its kinematic parent (or at the
+//! origin), its CoM sits at `c_k e(a_k) + d_k e_perp(a_k)` from its proximal
+//! joint, and its distal end at `L_k e(a_k)`.
+
+use nalgebra::{SMatrix, SVector, Vector2};
+
+/// Unit vector along a link of absolute angle `a` (rad): `e(a) = (sin a, cos a)`, in (x, z).
+#[inline]
+pub fn e(a: f64) -> Vector2<f64> {
+    Vector2::new(a.sin(), a.cos())
+}
+
+/// `e_perp(a) = de/da = (cos a, -sin a)`: perpendicular to the link, forward when the link points up.
+#[inline]
+pub fn e_perp(a: f64) -> Vector2<f64> {
+    Vector2::new(a.cos(), -a.sin())
+}
+
+/// One rigid link of a planar tree, in SI units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Link {
+    /// Link whose distal end is this link's proximal joint; `None` for a link pinned at the origin.
+    pub parent: Option<usize>,
+    /// Link whose absolute angle this link's joint angle is measured from; `None` for the ground.
+    pub angle_parent: Option<usize>,
+    /// `a_k = a_{angle_parent} + sign * q_k + offset_rad`.
+    pub sign: f64,
+    /// Constant angle offset of the joint map (rad).
+    pub offset_rad: f64,
+    /// Mass (kg).
+    pub mass_kg: f64,
+    /// Proximal-to-distal joint length (m); zero for a link with no distal joint.
+    pub length_m: f64,
+    /// CoM distance along the link axis from the proximal joint (m).
+    pub com_along_m: f64,
+    /// CoM offset along `e_perp(a)` (m).
+    pub com_perp_m: f64,
+    /// Moment of inertia about the link's own CoM, perpendicular to the plane (kg m^2).
+    pub inertia_kgm2: f64,
+}
+
+impl Link {
+    /// Moment of inertia about the proximal joint (kg m^2): `I + m (c^2 + d^2)`.
+    pub fn inertia_about_joint(&self) -> f64 {
+        self.inertia_kgm2 + self.mass_kg * (self.com_along_m.powi(2) + self.com_perp_m.powi(2))
+    }
+
+    /// The same link with a point mass `m_kg` added at its distal end, re-lumped
+    /// to one CoM and one inertia (parallel-axis theorem). Used for the swing foot
+    /// and the pendulum's tip mass.
+    pub fn with_tip_mass(&self, m_kg: f64) -> Link {
+        let m = self.mass_kg + m_kg;
+        let c = (self.mass_kg * self.com_along_m + m_kg * self.length_m) / m;
+        let d = self.mass_kg * self.com_perp_m / m;
+        let inertia = self.inertia_kgm2
+            + self.mass_kg * ((self.com_along_m - c).powi(2) + (self.com_perp_m - d).powi(2))
+            + m_kg * ((self.length_m - c).powi(2) + d * d);
+        Link {
+            mass_kg: m,
+            com_along_m: c,
+            com_perp_m: d,
+            inertia_kgm2: inertia,
+            ..*self
+        }
+    }
+}
+
+/// Sines and cosines of the absolute angles, computed once per evaluation.
+#[derive(Clone, Copy, Debug)]
+pub struct Trig<const N: usize> {
+    /// Absolute link angles `a` (rad).
+    pub a: SVector<f64, N>,
+    pub sin: SVector<f64, N>,
+    pub cos: SVector<f64, N>,
+}
+
+impl<const N: usize> Trig<N> {
+    /// `cos(a_i - a_j)`
+    #[inline]
+    pub fn cos_diff(&self, i: usize, j: usize) -> f64 {
+        self.cos[i] * self.cos[j] + self.sin[i] * self.sin[j]
+    }
+    /// `sin(a_i - a_j)`
+    #[inline]
+    pub fn sin_diff(&self, i: usize, j: usize) -> f64 {
+        self.sin[i] * self.cos[j] - self.cos[i] * self.sin[j]
+    }
+}
+
+/// A planar tree with its closed-form coefficients precomputed. Immutable after construction.
+#[derive(Clone, Debug)]
+pub struct PlanarTree<const N: usize> {
+    links: [Link; N],
+    /// `a = T q + a0` (constant).
+    t: SMatrix<f64, N, N>,
+    a0: SVector<f64, N>,
+    /// Kinetic-energy coefficients: `P` symmetric, `Q` antisymmetric (kg m^2).
+    p: SMatrix<f64, N, N>,
+    q: SMatrix<f64, N, N>,
+    /// `V = g Σ_j (G_j cos a_j + H_j sin a_j)` (kg m).
+    grav_cos: SVector<f64, N>,
+    grav_sin: SVector<f64, N>,
+    gravity_m_s2: f64,
+    /// `ancestors[k][j]`: link `j` lies on the chain from the origin to link `k`'s proximal joint.
+    ancestors: [[bool; N]; N],
+}
+
+impl<const N: usize> PlanarTree<N> {
+    /// Precomputes the closed-form coefficients. Parents must precede their
+    /// children (`parent < k`, `angle_parent < k`); the caller validates physical values.
+    pub fn new(links: [Link; N], gravity_m_s2: f64) -> Self {
+        let mut ancestors = [[false; N]; N];
+        for k in 0..N {
+            if let Some(p) = links[k].parent {
+                assert!(p < k, "planar tree: parent {p} of link {k} must precede it");
+                ancestors[k] = ancestors[p];
+                ancestors[k][p] = true;
+            }
+        }
+        let mut t = SMatrix::<f64, N, N>::zeros();
+        let mut a0 = SVector::<f64, N>::zeros();
+        for k in 0..N {
+            if let Some(r) = links[k].angle_parent {
+                assert!(
+                    r < k,
+                    "planar tree: angle parent {r} of link {k} must precede it"
+                );
+                let row = t.row(r).into_owned();
+                t.set_row(k, &row);
+                a0[k] = a0[r];
+            }
+            t[(k, k)] += links[k].sign;
+            a0[k] += links[k].offset_rad;
+        }
+
+        // P, Q from the link velocities v_k = Σ_{j anc k} L_j ȧ_j e_perp(a_j) + ȧ_k (c_k e_perp - d_k e).
+        let mut p = SMatrix::<f64, N, N>::zeros();
+        let mut q = SMatrix::<f64, N, N>::zeros();
+        for (k, lk) in links.iter().enumerate() {
+            let m = lk.mass_kg;
+            p[(k, k)] += lk.inertia_about_joint();
+            for i in 0..N {
+                if !ancestors[k][i] {
+                    continue;
+                }
+                let li = links[i].length_m;
+                for j in 0..N {
+                    if ancestors[k][j] {
+                        p[(i, j)] += m * li * links[j].length_m;
+                    }
+                }
+                // e_perp(a_i) . (c e_perp(a_k) - d e(a_k)) = c cos(a_i - a_k) + d sin(a_i - a_k)
+                p[(i, k)] += m * li * lk.com_along_m;
+                p[(k, i)] += m * li * lk.com_along_m;
+                q[(i, k)] += m * li * lk.com_perp_m;
+                q[(k, i)] -= m * li * lk.com_perp_m;
+            }
+        }
+
+        let mut grav_cos = SVector::<f64, N>::zeros();
+        let mut grav_sin = SVector::<f64, N>::zeros();
+        for (k, lk) in links.iter().enumerate() {
+            grav_cos[k] += lk.mass_kg * lk.com_along_m;
+            grav_sin[k] -= lk.mass_kg * lk.com_perp_m;
+            for j in 0..N {
+                if ancestors[k][j] {
+                    grav_cos[j] += lk.mass_kg * links[j].length_m;
+                }
+            }
+        }
+        PlanarTree {
+            links,
+            t,
+            a0,
+            p,
+            q,
+            grav_cos,
+            grav_sin,
+            gravity_m_s2,
+            ancestors,
+        }
+    }
+
+    pub fn links(&self) -> &[Link; N] {
+        &self.links
+    }
+    /// The constant map `a = T q + a0` (T, a0).
+    pub fn angle_map(&self) -> (&SMatrix<f64, N, N>, &SVector<f64, N>) {
+        (&self.t, &self.a0)
+    }
+    pub fn gravity_m_s2(&self) -> f64 {
+        self.gravity_m_s2
+    }
+    /// Total mass of the links (kg).
+    pub fn total_mass_kg(&self) -> f64 {
+        self.links.iter().map(|l| l.mass_kg).sum()
+    }
+    /// Whether link `j` lies on the chain to link `k`'s proximal joint.
+    pub fn is_ancestor(&self, j: usize, k: usize) -> bool {
+        self.ancestors[k][j]
+    }
+
+    /// Absolute angles and their sines/cosines: `a = T q + a0` (rad).
+    #[inline]
+    pub fn trig(&self, q: &SVector<f64, N>) -> Trig<N> {
+        let a = self.t * q + self.a0;
+        let mut sin = SVector::<f64, N>::zeros();
+        let mut cos = SVector::<f64, N>::zeros();
+        for i in 0..N {
+            let (s, c) = a[i].sin_cos();
+            sin[i] = s;
+            cos[i] = c;
+        }
+        Trig { a, sin, cos }
+    }
+
+    /// Absolute angular velocities `ȧ = T q̇` (rad/s).
+    #[inline]
+    pub fn abs_rates(&self, qd: &SVector<f64, N>) -> SVector<f64, N> {
+        self.t * qd
+    }
+
+    /// Mass matrix in absolute angles: `M_a,ij = P_ij cos(a_i - a_j) + Q_ij sin(a_i - a_j)` (kg m^2).
+    #[inline]
+    pub fn mass_matrix_abs(&self, tr: &Trig<N>) -> SMatrix<f64, N, N> {
+        let mut m = SMatrix::<f64, N, N>::zeros();
+        for i in 0..N {
+            m[(i, i)] = self.p[(i, i)];
+            for j in 0..i {
+                let v = self.p[(i, j)] * tr.cos_diff(i, j) + self.q[(i, j)] * tr.sin_diff(i, j);
+                m[(i, j)] = v;
+                m[(j, i)] = v;
+            }
+        }
+        m
+    }
+
+    /// `S_ij = P_ij sin(a_i - a_j) - Q_ij cos(a_i - a_j)` (antisymmetric, kg m^2).
+    #[inline]
+    pub fn s_matrix(&self, tr: &Trig<N>) -> SMatrix<f64, N, N> {
+        let mut s = SMatrix::<f64, N, N>::zeros();
+        for i in 0..N {
+            for j in 0..i {
+                let v = self.p[(i, j)] * tr.sin_diff(i, j) - self.q[(i, j)] * tr.cos_diff(i, j);
+                s[(i, j)] = v;
+                s[(j, i)] = -v;
+            }
+        }
+        s
+    }
+
+    /// Gravity torques in absolute angles, `g_a = dV/da` (N m).
+    #[inline]
+    pub fn gravity_abs(&self, tr: &Trig<N>) -> SVector<f64, N> {
+        let mut g = SVector::<f64, N>::zeros();
+        for j in 0..N {
+            g[j] =
+                self.gravity_m_s2 * (self.grav_sin[j] * tr.cos[j] - self.grav_cos[j] * tr.sin[j]);
+        }
+        g
+    }
+
+    /// Joint-space mass matrix `M(q) = Tᵀ M_a T` (kg m^2), without armature.
+    #[inline]
+    pub fn mass_matrix(&self, tr: &Trig<N>) -> SMatrix<f64, N, N> {
+        self.t.transpose() * self.mass_matrix_abs(tr) * self.t
+    }
+
+    /// Coriolis matrix `B(q, q̇) = Tᵀ S diag(T q̇) T` (kg m^2/s); `Ṁ - 2B` is skew-symmetric.
+    #[inline]
+    pub fn coriolis_matrix(&self, tr: &Trig<N>, qd: &SVector<f64, N>) -> SMatrix<f64, N, N> {
+        let ad = self.abs_rates(qd);
+        let mut s = self.s_matrix(tr);
+        for j in 0..N {
+            let mut col = s.column_mut(j);
+            col *= ad[j];
+        }
+        self.t.transpose() * s * self.t
+    }
+
+    /// Coriolis and centrifugal torques `B(q, q̇) q̇ = Tᵀ S (ȧ ∘ ȧ)` (N m).
+    #[inline]
+    pub fn coriolis_forces(&self, tr: &Trig<N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
+        let ad = self.abs_rates(qd);
+        self.t.transpose() * (self.s_matrix(tr) * ad.component_mul(&ad))
+    }
+
+    /// Gravity torques in joint space `g(q) = Tᵀ g_a` (N m).
+    #[inline]
+    pub fn gravity(&self, tr: &Trig<N>) -> SVector<f64, N> {
+        self.t.tr_mul(&self.gravity_abs(tr))
+    }
+
+    /// Potential energy `V = g Σ m_k z_k` of the links (J), zero at the origin's height.
+    pub fn potential_energy(&self, tr: &Trig<N>) -> f64 {
+        let mut v = 0.0;
+        for j in 0..N {
+            v += self.grav_cos[j] * tr.cos[j] + self.grav_sin[j] * tr.sin[j];
+        }
+        self.gravity_m_s2 * v
+    }
+
+    /// Proximal joint position of every link in the plane (m), `[x, z]`.
+    pub fn proximal_points(&self, tr: &Trig<N>) -> [Vector2<f64>; N] {
+        let mut pts = [Vector2::zeros(); N];
+        for k in 0..N {
+            if let Some(p) = self.links[k].parent {
+                pts[k] = pts[p] + self.links[p].length_m * Vector2::new(tr.sin[p], tr.cos[p]);
+            }
+        }
+        pts
+    }
+
+    /// Distal end of link `k` (m).
+    pub fn distal_point(&self, tr: &Trig<N>, k: usize) -> Vector2<f64> {
+        let mut x = self.links[k].length_m * Vector2::new(tr.sin[k], tr.cos[k]);
+        for j in 0..N {
+            if self.ancestors[k][j] {
+                x += self.links[j].length_m * Vector2::new(tr.sin[j], tr.cos[j]);
+            }
+        }
+        x
+    }
+
+    /// CoM positions of every link (m).
+    pub fn com_points(&self, tr: &Trig<N>) -> [Vector2<f64>; N] {
+        let prox = self.proximal_points(tr);
+        let mut c = [Vector2::zeros(); N];
+        for k in 0..N {
+            let l = &self.links[k];
+            c[k] = prox[k]
+                + l.com_along_m * Vector2::new(tr.sin[k], tr.cos[k])
+                + l.com_perp_m * Vector2::new(tr.cos[k], -tr.sin[k]);
+        }
+        c
+    }
+
+    /// Mass-weighted CoM sum `Σ m_k p_k` (kg m) and its Jacobian with respect to `q` (kg m / rad).
+    pub fn mass_moment(&self, tr: &Trig<N>) -> (Vector2<f64>, SMatrix<f64, 2, N>) {
+        // d(Σ m p)/da_j = G_j e_perp(a_j) - H'_j e(a_j) with G_j the grav_cos coefficient
+        // and m_j d_j the perpendicular term: the same sums that build the potential energy.
+        let mut jac_abs = SMatrix::<f64, 2, N>::zeros();
+        let mut sum = Vector2::zeros();
+        for j in 0..N {
+            let (s, c) = (tr.sin[j], tr.cos[j]);
+            let gc = self.grav_cos[j];
+            let md = -self.grav_sin[j]; // m_j d_j
+            sum += gc * Vector2::new(s, c) + md * Vector2::new(c, -s);
+            jac_abs.set_column(j, &(gc * Vector2::new(c, -s) - md * Vector2::new(s, c)));
+        }
+        (sum, jac_abs * self.t)
+    }
+
+    /// Jacobian of the distal point of link `k` with respect to `q` (m/rad).
+    pub fn distal_jacobian(&self, tr: &Trig<N>, k: usize) -> SMatrix<f64, 2, N> {
+        let mut jac_abs = SMatrix::<f64, 2, N>::zeros();
+        for j in 0..N {
+            if j == k || self.ancestors[k][j] {
+                jac_abs.set_column(
+                    j,
+                    &(self.links[j].length_m * Vector2::new(tr.cos[j], -tr.sin[j])),
+                );
+            }
+        }
+        jac_abs * self.t
+    }
+}
