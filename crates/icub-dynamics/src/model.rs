@@ -277,8 +277,23 @@ fn sign0(x: f64) -> f64 {
 /// Lumps the per-segment parameters into the six links of report Figure 1.
 /// CoM offsets `com_forward_m` are forward at `q = 0`; on a link that points
 /// down at `q = 0` (swing leg) forward is `-e_perp`.
+///
+/// Inertias are those of the real bodies, so the swing shank and foot are
+/// lumped with their true perpendicular offsets; only afterwards, for the
+/// report's on-axis model (`use_com_offsets = false`), is each CoM moved onto
+/// its link axis. This reproduces the `links` table of `data/icub_sagittal.json`.
 fn lumped_links(p: &Params) -> [Link; NJ] {
-    let u = if p.use_com_offsets { 1.0 } else { 0.0 };
+    let mut links = lumped_links_with_offsets(p);
+    if !p.use_com_offsets {
+        for l in &mut links {
+            l.com_perp_m = 0.0;
+        }
+    }
+    links
+}
+
+fn lumped_links_with_offsets(p: &Params) -> [Link; NJ] {
+    let u = 1.0;
     let (sh, th, pe, tk) = (&p.shank, &p.thigh, &p.pelvis, &p.trunk);
     let base = Link {
         parent: None,

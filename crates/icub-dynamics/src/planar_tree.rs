@@ -281,10 +281,17 @@ impl<const N: usize> PlanarTree<N> {
         g
     }
 
-    /// Joint-space mass matrix `M(q) = Tᵀ M_a T` (kg m^2), without armature.
+    /// Joint-space mass matrix `M(q) = Tᵀ M_a T` (kg m^2), without armature;
+    /// exactly symmetric (the lower triangle is mirrored).
     #[inline]
     pub fn mass_matrix(&self, tr: &Trig<N>) -> SMatrix<f64, N, N> {
-        self.t.transpose() * self.mass_matrix_abs(tr) * self.t
+        let mut m = self.t.tr_mul(&(self.mass_matrix_abs(tr) * self.t));
+        for i in 0..N {
+            for j in 0..i {
+                m[(j, i)] = m[(i, j)];
+            }
+        }
+        m
     }
 
     /// Coriolis matrix `B(q, q̇) = Tᵀ S diag(T q̇) T` (kg m^2/s); `Ṁ - 2B` is skew-symmetric.
