@@ -29,6 +29,7 @@
 //! ```
 
 pub mod error;
+pub mod impact;
 pub mod model;
 pub mod newton_euler;
 pub mod params;
@@ -36,6 +37,7 @@ pub mod pendulum;
 pub mod planar_tree;
 
 pub use error::{DynamicsError, ParamError, ParamResult, Result};
+pub use impact::{ImpactInfo, ImpactValidity, relabel};
 pub use model::{Energy, Model};
 pub use params::{JOINT_NAMES, NJ, Params};
 

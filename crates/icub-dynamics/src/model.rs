@@ -278,22 +278,15 @@ fn sign0(x: f64) -> f64 {
 /// CoM offsets `com_forward_m` are forward at `q = 0`; on a link that points
 /// down at `q = 0` (swing leg) forward is `-e_perp`.
 ///
-/// Inertias are those of the real bodies, so the swing shank and foot are
-/// lumped with their true perpendicular offsets; only afterwards, for the
-/// report's on-axis model (`use_com_offsets = false`), is each CoM moved onto
-/// its link axis. This reproduces the `links` table of `data/icub_sagittal.json`.
+/// The swing shank and foot are re-lumped with the same CoM placement as every
+/// other link (on the axis unless `use_com_offsets`), so the stance and swing
+/// roles of a leg carry exactly the same mass distribution and the relabelled
+/// model after an impact is the same model (SPEC section 2). For the on-axis
+/// model this gives a swing-shank inertia of 0.0129687 kg m^2, where the
+/// `links` table of `data/icub_sagittal.json` lists 0.0129696 (it keeps the
+/// real perpendicular spread of the shank and foot); see docs/model.md.
 fn lumped_links(p: &Params) -> [Link; NJ] {
-    let mut links = lumped_links_with_offsets(p);
-    if !p.use_com_offsets {
-        for l in &mut links {
-            l.com_perp_m = 0.0;
-        }
-    }
-    links
-}
-
-fn lumped_links_with_offsets(p: &Params) -> [Link; NJ] {
-    let u = 1.0;
+    let u = if p.use_com_offsets { 1.0 } else { 0.0 };
     let (sh, th, pe, tk) = (&p.shank, &p.thigh, &p.pelvis, &p.trunk);
     let base = Link {
         parent: None,

@@ -216,6 +216,12 @@ impl<const N: usize> PlanarTree<N> {
     pub fn total_mass_kg(&self) -> f64 {
         self.links.iter().map(|l| l.mass_kg).sum()
     }
+    /// `G_j = m_j c_j + L_j Σ_{k distal of j} m_k` (kg m): the along-axis part of
+    /// link `j`'s contribution to the mass moment `Σ m_k c_k` and to the potential.
+    pub fn mass_moment_coefficient(&self, j: usize) -> f64 {
+        self.grav_cos[j]
+    }
+
     /// Whether link `j` lies on the chain to link `k`'s proximal joint.
     pub fn is_ancestor(&self, j: usize, k: usize) -> bool {
         self.ancestors[k][j]

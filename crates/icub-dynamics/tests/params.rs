@@ -9,7 +9,8 @@ fn data_file() -> serde_json::Value {
 }
 
 /// The six links lumped by `Model::new` from the per-segment parameters equal the
-/// `links` table of data/icub_sagittal.json (lumped there independently from the URDF).
+/// `links` table of data/icub_sagittal.json (lumped there independently from the URDF),
+/// to its 6 digits; the on-axis swing-shank inertia differs by 9e-7 kg m^2 (see `lumped_links`).
 #[test]
 fn lumped_links_match_the_data_file() {
     let data = data_file();
@@ -44,11 +45,10 @@ fn lumped_links_match_the_data_file() {
             b.com_perp_m
         );
         assert_eq!(a.com_perp_m, 0.0, "on-axis model");
-        assert_eq!(
-            (a.mass_kg, a.inertia_kgm2),
-            (b.mass_kg, b.inertia_kgm2),
-            "offsets move CoMs only"
-        );
+        assert_eq!(a.mass_kg, b.mass_kg, "offsets move CoMs only");
+        // Re-lumping the swing shank and foot with or without the perpendicular
+        // offsets changes its inertia by their spread, under 1e-6 kg m^2.
+        assert!((a.inertia_kgm2 - b.inertia_kgm2).abs() < 1e-6, "link {k}");
     }
     let total = data["total_mass_kg"].as_f64().unwrap();
     assert!((on_axis.total_mass_kg() - total).abs() < 1e-4);
