@@ -1,0 +1,29 @@
+"""Exception classes of icub_walk.
+
+They are defined in Python so that :class:`ParameterError` can subclass both
+:class:`IcubWalkError` and the built-in :class:`ValueError`; the native module
+imports them from here to raise them (see ``py/src/errors.rs`` for the mapping).
+"""
+
+__all__ = ["IcubWalkError", "ParameterError", "DynamicsError"]
+
+
+class IcubWalkError(Exception):
+    """Base class of every error that icub_walk raises on purpose."""
+
+    __module__ = "icub_walk"
+
+
+class ParameterError(IcubWalkError, ValueError):
+    """Invalid, unreadable or unknown model parameters.
+
+    The message names the file or the offending field, e.g. ``shank.mass_kg``.
+    """
+
+    __module__ = "icub_walk"
+
+
+class DynamicsError(IcubWalkError):
+    """A model evaluation failed numerically (e.g. ``M(q)`` not positive definite)."""
+
+    __module__ = "icub_walk"

@@ -1,0 +1,60 @@
+"""Type stubs of the native core (``py/src/lib.rs``). Shapes and units are in the docstrings."""
+
+import os
+from collections.abc import Mapping
+from typing import Any, Final, Union, final
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ._types import Link
+
+__all__ = ["__version__", "JOINT_NAMES", "Model"]
+
+__version__: Final[str]
+JOINT_NAMES: Final[tuple[str, str, str, str, str, str]]
+
+@final
+class Model:
+    """The sagittal iCub in single support: six joints, SI units, radians."""
+
+    def __new__(cls, *, armature: bool = False) -> Model: ...
+    @classmethod
+    def from_file(cls, path: Union[str, os.PathLike[str]]) -> Model:
+        """Loads a ``.json`` or ``.toml`` parameter file; raises ParameterError."""
+    @classmethod
+    def from_params(cls, params: Mapping[str, Any]) -> Model:
+        """Builds a model from a dict laid out like ``Model.params``."""
+    @property
+    def params(self) -> dict[str, Any]:
+        """The validated parameters (JSON layout; SI units, radians)."""
+    @property
+    def links(self) -> list[Link]:
+        """The six lumped links of the dynamics, in coordinate order."""
+    @property
+    def total_mass_kg(self) -> float:
+        """Six links plus the stance foot (kg)."""
+    def mass_matrix(self, q: ArrayLike) -> NDArray[np.float64]:
+        """M(q), (6, 6), kg m^2. q: (6,), rad."""
+    def coriolis_matrix(self, q: ArrayLike, qd: ArrayLike) -> NDArray[np.float64]:
+        """B(q, qd), (6, 6), kg m^2/s. q: (6,), rad; qd: (6,), rad/s."""
+    def gravity(self, q: ArrayLike) -> NDArray[np.float64]:
+        """g(q), (6,), N m. q: (6,), rad."""
+    def friction(self, qd: ArrayLike) -> NDArray[np.float64]:
+        """F(qd), (6,), N m. qd: (6,), rad/s."""
+    def forward_dynamics(
+        self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike
+    ) -> NDArray[np.float64]:
+        """qdd, (6,), rad/s^2. q: rad; qd: rad/s; tau: N m; each (6,)."""
+    def inverse_dynamics(
+        self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike
+    ) -> NDArray[np.float64]:
+        """tau, (6,), N m. q: rad; qd: rad/s; qdd: rad/s^2; each (6,)."""
+    def energy(self, q: ArrayLike, qd: ArrayLike) -> tuple[float, float]:
+        """(kinetic, potential), J."""
+    def com(self, q: ArrayLike) -> NDArray[np.float64]:
+        """Whole-robot CoM [x, z], (2,), m."""
+    def swing_ankle(self, q: ArrayLike) -> NDArray[np.float64]:
+        """Swing-ankle [x, z], (2,), m."""
+    def joint_positions(self, q: ArrayLike) -> NDArray[np.float64]:
+        """(6, 2), m: stance ankle, stance knee, hip, waist, swing knee, swing ankle."""

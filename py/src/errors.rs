@@ -1,0 +1,64 @@
+//! The one place where Rust errors become Python exceptions.
+//!
+//! The exception classes live in Python (`icub_walk/_errors.py`) so that
+//! `ParameterError` can subclass both `IcubWalkError` and the built-in
+//! `ValueError`; they are imported once and cached here.
+//!
+//! | Rust | Python |
+//! |---|---|
+//! | [`ParamError`] (every variant) | `icub_walk.ParameterError` (`IcubWalkError`, `ValueError`) |
+//! | [`DynamicsError::Params`] | `icub_walk.ParameterError` |
+//! | [`DynamicsError::NonFiniteInput`] | `ValueError` (bad input, SPEC section 4) |
+//! | [`DynamicsError::MassMatrixNotSpd`] | `icub_walk.DynamicsError` (`IcubWalkError`) |
+//! | bad arrays (shape, dtype, NaN/inf; `conv.rs`) | `ValueError` |
+
+use icub_dynamics::{DynamicsError, ParamError};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::PyType;
+
+const ERRORS_MODULE: &str = "icub_walk._errors";
+
+static PARAMETER_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static DYNAMICS_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+
+/// A Python exception of the class `name` from `icub_walk._errors` with `msg`.
+/// Should the import ever fail (a broken installation), the import error is
+/// returned with `msg` attached as its cause's context, never a panic.
+fn raise(py: Python<'_>, cell: &PyOnceLock<Py<PyType>>, name: &str, msg: String) -> PyErr {
+    match cell.import(py, ERRORS_MODULE, name) {
+        Ok(ty) => PyErr::from_type(ty.clone(), msg),
+        Err(import_err) => {
+            let err = PyValueError::new_err(msg);
+            err.set_cause(py, Some(import_err));
+            err
+        }
+    }
+}
+
+/// `ParamError` -> `icub_walk.ParameterError`; the message names the field.
+pub fn param_error(py: Python<'_>, e: &ParamError) -> PyErr {
+    raise(py, &PARAMETER_ERROR, "ParameterError", e.to_string())
+}
+
+/// `DynamicsError` -> the Python exception of the table above.
+pub fn dynamics_error(py: Python<'_>, e: &DynamicsError) -> PyErr {
+    match e {
+        DynamicsError::Params(p) => param_error(py, p),
+        DynamicsError::NonFiniteInput { .. } => PyValueError::new_err(e.to_string()),
+        DynamicsError::MassMatrixNotSpd { .. } => {
+            raise(py, &DYNAMICS_ERROR, "DynamicsError", e.to_string())
+        }
+    }
+}
+
+/// A parameter problem found on the Python side (e.g. a dict that is not JSON-serialisable).
+pub fn parameter_error_msg(py: Python<'_>, msg: String) -> PyErr {
+    raise(py, &PARAMETER_ERROR, "ParameterError", msg)
+}
+
+/// `ValueError` for a bad array argument (shape, dtype, non-finite entry).
+pub fn bad_array(msg: String) -> PyErr {
+    PyValueError::new_err(msg)
+}

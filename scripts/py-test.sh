@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Builds the icub_walk Python module into ./.venv and runs its tests.
+#
+#   ./scripts/py-test.sh            # from anywhere; works on a fresh machine
+#   ./scripts/py-test.sh -k pinocchio   # extra arguments go to pytest
+#
+# Needs only python3 (>= 3.9, with venv) and the Rust toolchain. Idempotent:
+# reuses .venv, and pip skips packages already at the pinned versions.
+# PYTHON=python3.X picks the interpreter that creates the venv.
+set -euo pipefail
+
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+# Versions that work together here (shared/TOOLCHAIN.md): maturin 1.16 builds
+# the abi3 wheel; pin is Pinocchio, used only by py/tests/test_pinocchio.py;
+# mypy provides stubtest, which checks _native.pyi against the built module.
+PY_DEPS=(
+    "maturin==1.16.0"
+    "numpy==2.4.6"
+    "pytest==9.2.0"
+    "pin==4.1.0"
+    "mypy==2.4.1"
+)
+
+if [ ! -x .venv/bin/python ]; then
+    echo "py-test: creating .venv with ${PYTHON:-python3}"
+    "${PYTHON:-python3}" -m venv .venv
+fi
+# shellcheck disable=SC1091
+source .venv/bin/activate
+
+echo "py-test: installing ${PY_DEPS[*]}"
+python -m pip install --quiet --disable-pip-version-check "${PY_DEPS[@]}"
+
+# maturin 1.16 wants the Cargo.toml here (`-m py/pyproject.toml` is rejected); it reads
+# py/pyproject.toml beside it.
+echo "py-test: maturin develop --release"
+maturin develop --release -m py/Cargo.toml
+
+echo "py-test: stubtest icub_walk._native"
+python -m mypy.stubtest icub_walk._native
+
+echo "py-test: pytest py/tests"
+pytest py/tests -q "$@"
