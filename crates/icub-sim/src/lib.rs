@@ -1,5 +1,19 @@
-//! Simulation of the walking iCub: integrators now; gaits, the hybrid
-//! single-support/impact loop, scenarios and logging as they land (issue 3 on).
+//! Simulation of the walking iCub: gaits, the fixed-step hybrid simulator
+//! (single support, impact, relabelling; report section 6), run records and
+//! the `icub-sim` CLI.
+//!
+//! Data flow: parameters → [`icub_dynamics::Model`] → a [`controller::Controller`]
+//! tracking a [`reference::Reference`] → [`sim::simulate`] → a [`record::Recorder`].
 
+pub mod controller;
+pub mod gait;
 pub mod integrator;
+pub mod record;
+pub mod reference;
+pub mod sim;
 pub mod summary;
+
+pub use controller::{Controller, JointPd, Measurement};
+pub use record::{ImpactEvent, MemoryRecorder, NullRecorder, Outcome, Recorder, Sample, Summary};
+pub use reference::{GaitError, RefSample, Reference};
+pub use sim::{Integrator, SimError, SimOptions, simulate};

@@ -1,0 +1,198 @@
+//! What a run reports as it goes: one [`Sample`] per control period, an
+//! [`ImpactEvent`] per touchdown, and the [`Summary`] at the end. A
+//! [`Recorder`] receives them in that order; logs (MCAP, CSV) are recorders.
+
+use icub_dynamics::ImpactValidity;
+use icub_dynamics::nalgebra::{Vector2, Vector6};
+
+/// The state of the run at one control instant. World quantities are in a
+/// fixed frame whose origin is the first stance ankle (x forward, z up).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// Time since the start (s).
+    pub t_s: f64,
+    /// Index of the current step (0-based; increments at each impact).
+    pub step: usize,
+    /// Time since the current step began (s).
+    pub t_step_s: f64,
+    /// Joint angles (rad) and rates (rad/s), current stance-leg labelling.
+    pub q: Vector6<f64>,
+    pub qd: Vector6<f64>,
+    pub q_ref: Vector6<f64>,
+    pub qd_ref: Vector6<f64>,
+    /// Applied torque after saturation (N m) and whether each joint saturated.
+    pub tau: Vector6<f64>,
+    pub saturated: [bool; 6],
+    /// Whole-robot COM in the world frame (m).
+    pub com_world_m: Vector2<f64>,
+    /// Ground reaction on the stance foot (N, x and z); zero in pinned runs.
+    pub ground_reaction_n: Vector2<f64>,
+    /// Centre of pressure forward of the stance ankle (m); `None` if the foot is not loaded.
+    pub cop_m: Option<f64>,
+    /// World x of the stance ankle (m).
+    pub stance_ankle_x_m: f64,
+}
+
+/// One touchdown of the swing foot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ImpactEvent {
+    /// Time of the touchdown (s), located to within the event tolerance.
+    pub t_s: f64,
+    /// The step that this impact ended (0-based).
+    pub step: usize,
+    pub q_minus: Vector6<f64>,
+    pub qd_minus: Vector6<f64>,
+    /// Relabelled post-impact state (the new stance leg's coordinates).
+    pub q_plus: Vector6<f64>,
+    pub qd_plus: Vector6<f64>,
+    /// Impulse of the ground on the landing foot (N s, x and z).
+    pub impulse_ns: Vector2<f64>,
+    /// Step length: landing ankle forward of the old stance ankle (m).
+    pub step_length_m: f64,
+    pub kinetic_before_j: f64,
+    pub kinetic_after_j: f64,
+    pub validity: ImpactValidity,
+}
+
+/// How a run ended. Every run ends in exactly one of these.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outcome {
+    /// Ran its full duration (or its step count) without failing.
+    Completed,
+    /// The COM fell below the limit height, or a body point went below the ground.
+    Fell { reason: String },
+    /// The stance foot's ground reaction left the friction cone.
+    Slipped { tangential_n: f64, normal_n: f64 },
+    /// The centre of pressure left the sole: the stance foot would tip.
+    FootTipped { cop_m: f64 },
+    /// The ground no longer pushes on the stance foot: it would lift off.
+    FootLifted { normal_n: f64 },
+    /// A touchdown whose impulse pulls, slips, or leaves the rear foot on the ground.
+    ImpactInvalid { validity: ImpactValidity },
+    /// The state became non-finite, or the mass matrix lost definiteness.
+    Diverged,
+    /// The gait could not produce a reference (for example out of reach).
+    ReferenceFailed { message: String },
+}
+
+impl Outcome {
+    /// A short machine-readable name (`completed`, `fell`, ...).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Outcome::Completed => "completed",
+            Outcome::Fell { .. } => "fell",
+            Outcome::Slipped { .. } => "slipped",
+            Outcome::FootTipped { .. } => "foot_tipped",
+            Outcome::FootLifted { .. } => "foot_lifted",
+            Outcome::ImpactInvalid { .. } => "impact_invalid",
+            Outcome::Diverged => "diverged",
+            Outcome::ReferenceFailed { .. } => "reference_failed",
+        }
+    }
+}
+
+impl std::fmt::Display for Outcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Outcome::Completed => write!(f, "completed"),
+            Outcome::Fell { reason } => write!(f, "fell: {reason}"),
+            Outcome::Slipped {
+                tangential_n,
+                normal_n,
+            } => {
+                write!(
+                    f,
+                    "slipped: tangential {tangential_n:.2} N against normal {normal_n:.2} N"
+                )
+            }
+            Outcome::FootTipped { cop_m } => write!(
+                f,
+                "foot tipped: centre of pressure at {cop_m:.4} m, off the sole"
+            ),
+            Outcome::FootLifted { normal_n } => {
+                write!(f, "stance foot lifted: normal force {normal_n:.2} N")
+            }
+            Outcome::ImpactInvalid { validity } => write!(f, "invalid impact: {validity:?}"),
+            Outcome::Diverged => write!(f, "diverged: non-finite state"),
+            Outcome::ReferenceFailed { message } => write!(f, "reference failed: {message}"),
+        }
+    }
+}
+
+/// Totals of a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Summary {
+    pub outcome: Outcome,
+    /// Simulated time reached (s).
+    pub duration_s: f64,
+    /// Completed steps (impacts).
+    pub steps: usize,
+    pub impacts: Vec<ImpactEvent>,
+    /// RMS of `q_ref − q` per joint over all samples (rad).
+    pub rms_error_rad: Vector6<f64>,
+    /// Largest |commanded torque| per joint, before saturation (N m).
+    pub peak_torque_nm: Vector6<f64>,
+    pub torque_limit_nm: [Option<f64>; 6],
+    /// Samples at which each joint's command exceeded its limit.
+    pub saturated_samples: [usize; 6],
+    pub samples: usize,
+    /// World x of the stance ankle at the end (m): the distance walked.
+    pub distance_m: f64,
+}
+
+/// Receives a run's output as it is produced. Errors abort the run and are reported to the caller.
+pub trait Recorder {
+    fn sample(&mut self, _s: &Sample) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn impact(&mut self, _e: &ImpactEvent) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn finish(&mut self, _summary: &Summary) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// Records nothing.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NullRecorder;
+impl Recorder for NullRecorder {}
+
+/// Keeps everything in memory (tests, Python results).
+#[derive(Clone, Debug, Default)]
+pub struct MemoryRecorder {
+    pub samples: Vec<Sample>,
+    pub impacts: Vec<ImpactEvent>,
+    pub summary: Option<Summary>,
+}
+
+impl Recorder for MemoryRecorder {
+    fn sample(&mut self, s: &Sample) -> std::io::Result<()> {
+        self.samples.push(*s);
+        Ok(())
+    }
+    fn impact(&mut self, e: &ImpactEvent) -> std::io::Result<()> {
+        self.impacts.push(*e);
+        Ok(())
+    }
+    fn finish(&mut self, summary: &Summary) -> std::io::Result<()> {
+        self.summary = Some(summary.clone());
+        Ok(())
+    }
+}
+
+/// Forwards to several recorders in turn.
+impl<A: Recorder, B: Recorder> Recorder for (A, B) {
+    fn sample(&mut self, s: &Sample) -> std::io::Result<()> {
+        self.0.sample(s)?;
+        self.1.sample(s)
+    }
+    fn impact(&mut self, e: &ImpactEvent) -> std::io::Result<()> {
+        self.0.impact(e)?;
+        self.1.impact(e)
+    }
+    fn finish(&mut self, summary: &Summary) -> std::io::Result<()> {
+        self.0.finish(summary)?;
+        self.1.finish(summary)
+    }
+}

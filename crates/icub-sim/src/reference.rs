@@ -1,0 +1,69 @@
+//! What the simulator asks of a gait: a joint-space reference, re-planned at
+//! the start of every step from the state the robot is actually in.
+
+use icub_dynamics::{Model, nalgebra::Vector6};
+
+/// The reference at one instant: positions (rad), rates (rad/s), accelerations (rad/s^2).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RefSample {
+    pub q: Vector6<f64>,
+    pub qd: Vector6<f64>,
+    pub qdd: Vector6<f64>,
+}
+
+/// Why a gait cannot produce a reference.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum GaitError {
+    #[error(
+        "{what} is out of reach: distance {distance_m:.4} m exceeds the leg length {reach_m:.4} m"
+    )]
+    Unreachable {
+        what: &'static str,
+        distance_m: f64,
+        reach_m: f64,
+    },
+    #[error("gait parameter `{field}` = {value} is invalid ({expected})")]
+    InvalidParameter {
+        field: &'static str,
+        value: f64,
+        expected: &'static str,
+    },
+}
+
+/// A joint-space reference for the single-support model.
+pub trait Reference {
+    /// Plans step `step` (0-based) from the actual state just after the impact
+    /// that began it (or the initial state), in that step's stance-leg coordinates.
+    fn begin_step(
+        &mut self,
+        model: &Model,
+        step: usize,
+        q: &Vector6<f64>,
+        qd: &Vector6<f64>,
+    ) -> Result<(), GaitError>;
+
+    /// The reference `t_step_s` seconds after the current step began.
+    fn sample(&self, t_step_s: f64) -> Result<RefSample, GaitError>;
+}
+
+/// A constant pose: the reference of pure regulation experiments.
+#[derive(Clone, Copy, Debug)]
+pub struct HoldPose(pub Vector6<f64>);
+
+impl Reference for HoldPose {
+    fn begin_step(
+        &mut self,
+        _: &Model,
+        _: usize,
+        _: &Vector6<f64>,
+        _: &Vector6<f64>,
+    ) -> Result<(), GaitError> {
+        Ok(())
+    }
+    fn sample(&self, _: f64) -> Result<RefSample, GaitError> {
+        Ok(RefSample {
+            q: self.0,
+            ..RefSample::default()
+        })
+    }
+}
