@@ -50,14 +50,10 @@ fn bench_dynamics(c: &mut Criterion) {
     bench!("coriolis_matrix", |q, qd, _u| model.coriolis_matrix(q, qd));
     bench!("forward_dynamics", |q, qd, u| model.forward_dynamics(q, qd, u).unwrap());
     bench!("inverse_dynamics", |q, qd, u| model.inverse_dynamics(q, qd, u));
-    bench!("inverse_dynamics_newton_euler", |q, qd, u| newton_euler::inverse_dynamics(
-        model.links(),
-        9.81,
-        q,
-        qd,
-        u
-    ));
-    bench!("step_rk4_1ms", |q, qd, u| rk4_step(q, qd, 1e-3, |q, qd| model.forward_dynamics(q, qd, u)).unwrap());
+    bench!("inverse_dynamics_newton_euler", |q, qd, u| {
+        newton_euler::inverse_dynamics(model.links(), 9.81, q, qd, u)
+    });
+    bench!("step_rk4_1ms", |q, qd, u| rk4_step(q, qd, 1e-3, |q, qd| { model.forward_dynamics(q, qd, u) }).unwrap());
     g.finish();
 }
 

@@ -43,34 +43,21 @@ fn check(models: &[Model], hanging: bool, rate: f64, seed: u64) {
             let qd0 = random_qd(rate, &mut r);
             // h = 1, 0.5, 0.25 ms: asymptotic, and still far above roundoff (~1e-14).
             let d = [1000, 2000, 4000].map(|n| drift(model, q0, qd0, n));
-            assert!(
-                d[2] < 1e-8,
-                "trial {trial}: drift {:e} at h = 0.25 ms",
-                d[2]
-            );
+            assert!(d[2] < 1e-8, "trial {trial}: drift {:e} at h = 0.25 ms", d[2]);
             for w in d.windows(2) {
                 // Below 1e-12 the error is within a few hundred ulps of roundoff: no order to see.
                 if w[1] < 1e-12 {
                     continue;
                 }
                 let ratio = w[0] / w[1];
-                println!(
-                    "trial {trial}: drift {:e} -> {:e}, ratio {ratio:.1}",
-                    w[0], w[1]
-                );
-                assert!(
-                    (12.0..22.0).contains(&ratio),
-                    "trial {trial}: ratio {ratio} ({d:?}), expected about 16"
-                );
+                println!("trial {trial}: drift {:e} -> {:e}, ratio {ratio:.1}", w[0], w[1]);
+                assert!((12.0..22.0).contains(&ratio), "trial {trial}: ratio {ratio} ({d:?}), expected about 16");
                 ratios_checked += 1;
             }
         }
     }
     // Most halvings must have been above roundoff, or the test proves nothing.
-    assert!(
-        ratios_checked >= 12,
-        "only {ratios_checked} of 32 step halvings were above roundoff"
-    );
+    assert!(ratios_checked >= 12, "only {ratios_checked} of 32 step halvings were above roundoff");
 }
 
 fn models(gravity_m_s2: f64) -> Vec<Model> {

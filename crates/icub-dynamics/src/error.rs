@@ -8,27 +8,13 @@ pub enum ParamError {
     #[error("parameter `{field}` = {value} is not finite")]
     NotFinite { field: String, value: f64 },
     #[error("parameter `{field}` = {value} is out of range (expected {expected})")]
-    OutOfRange {
-        field: String,
-        value: f64,
-        expected: &'static str,
-    },
+    OutOfRange { field: String, value: f64, expected: &'static str },
     #[error("joint `{joint}`: position_min_rad = {min} is not below position_max_rad = {max}")]
-    LimitsOrder {
-        joint: &'static str,
-        min: f64,
-        max: f64,
-    },
+    LimitsOrder { joint: &'static str, min: f64, max: f64 },
     #[error("parameter `{field}`: {reason}")]
-    Degenerate {
-        field: &'static str,
-        reason: &'static str,
-    },
+    Degenerate { field: &'static str, reason: &'static str },
     #[error("cannot parse {format} parameters: {message}")]
-    Parse {
-        format: &'static str,
-        message: String,
-    },
+    Parse { format: &'static str, message: String },
     #[error("cannot read parameter file `{path}`: {message}")]
     Io { path: String, message: String },
     #[error("parameter file `{path}`: unknown format (expected a .json or .toml extension)")]
@@ -42,16 +28,10 @@ pub enum DynamicsError {
     Params(#[from] ParamError),
     /// The Cholesky factorisation of M(q) failed: M is not positive definite at this
     /// state (only possible for non-finite inputs or extreme parameters).
-    #[error(
-        "mass matrix is not positive definite at this state (input `{input}` may be non-finite)"
-    )]
+    #[error("mass matrix is not positive definite at this state (input `{input}` may be non-finite)")]
     MassMatrixNotSpd { input: &'static str },
     #[error("input `{what}` has a non-finite entry at index {index}: {value}")]
-    NonFiniteInput {
-        what: &'static str,
-        index: usize,
-        value: f64,
-    },
+    NonFiniteInput { what: &'static str, index: usize, value: f64 },
 }
 
 pub type ParamResult<T> = std::result::Result<T, ParamError>;

@@ -79,14 +79,7 @@ impl ImpactInfo {
 /// stance leg. `θ1' = θ1 + θ2 + θ3 − θ5 − θ6`, `θ2' = θ6`, `θ3' = θ5`,
 /// `θ4' = θ4`, `θ5' = θ3`, `θ6' = θ2`. Linear, and its own inverse.
 pub fn relabel(q: &Vector6<f64>) -> Vector6<f64> {
-    Vector6::new(
-        q[0] + q[1] + q[2] - q[4] - q[5],
-        q[5],
-        q[4],
-        q[3],
-        q[2],
-        q[1],
-    )
+    Vector6::new(q[0] + q[1] + q[2] - q[4] - q[5], q[5], q[4], q[3], q[2], q[1])
 }
 
 impl Model {
@@ -98,8 +91,7 @@ impl Model {
         me.fixed_view_mut::<6, 6>(0, 0).copy_from(&m);
         me.fixed_view_mut::<2, 6>(6, 0).copy_from(&js);
         me.fixed_view_mut::<6, 2>(0, 6).copy_from(&js.transpose());
-        me.fixed_view_mut::<2, 2>(6, 6)
-            .copy_from(&(Matrix2::identity() * self.total_mass_kg()));
+        me.fixed_view_mut::<2, 2>(6, 6).copy_from(&(Matrix2::identity() * self.total_mass_kg()));
         me
     }
 
@@ -108,8 +100,7 @@ impl Model {
         let j: Matrix2x6<f64> = self.swing_ankle_jacobian(q);
         let mut e2 = SMatrix::<f64, 2, 8>::zeros();
         e2.fixed_view_mut::<2, 6>(0, 0).copy_from(&j);
-        e2.fixed_view_mut::<2, 2>(0, 6)
-            .copy_from(&Matrix2::identity());
+        e2.fixed_view_mut::<2, 2>(0, 6).copy_from(&Matrix2::identity());
         e2
     }
 
@@ -123,25 +114,19 @@ impl Model {
     ///
     /// `q`: configuration at touchdown (rad), `qd`: rates just before (rad/s).
     /// The map itself holds for any `q`; whether the touchdown is physical is
-    /// [`ImpactInfo::validity`]'s question. Fails only if `M_e` or
-    /// `E2 M_e⁻¹ E2ᵀ` is numerically singular (non-finite input).
-    pub fn impact(
-        &self,
-        q: &Vector6<f64>,
-        qd: &Vector6<f64>,
-    ) -> Result<(Vector6<f64>, Vector6<f64>, ImpactInfo)> {
+    /// [`ImpactInfo::validity`]'s question. Fails on a non-finite input, or if
+    /// `M_e` or `E2 M_e⁻¹ E2ᵀ` is numerically singular.
+    pub fn impact(&self, q: &Vector6<f64>, qd: &Vector6<f64>) -> Result<(Vector6<f64>, Vector6<f64>, ImpactInfo)> {
+        crate::model::check_finite("q", q)?;
+        crate::model::check_finite("qd", qd)?;
         let me = self.unpinned_mass_matrix(q);
         let e2 = self.unpinned_swing_ankle_jacobian(q);
-        let chol = me
-            .cholesky()
-            .ok_or(DynamicsError::MassMatrixNotSpd { input: "q" })?;
+        let chol = me.cholesky().ok_or(DynamicsError::MassMatrixNotSpd { input: "q" })?;
         let mut qd_minus = Vector8::zeros();
         qd_minus.fixed_rows_mut::<6>(0).copy_from(qd);
         let minv_e2t = chol.solve(&e2.transpose()); // 8 × 2
         let schur = e2 * minv_e2t; // E2 Me⁻¹ E2ᵀ, 2 × 2 SPD
-        let schur_chol = schur.cholesky().ok_or(DynamicsError::MassMatrixNotSpd {
-            input: "q (impact Jacobian)",
-        })?;
+        let schur_chol = schur.cholesky().ok_or(DynamicsError::MassMatrixNotSpd { input: "q (impact Jacobian)" })?;
         let impulse = -schur_chol.solve(&(e2 * qd_minus));
         let qd_plus_e = qd_minus + minv_e2t * impulse;
         let qd_plus: Vector6<f64> = qd_plus_e.fixed_rows::<6>(0).into_owned();
@@ -159,12 +144,7 @@ impl Model {
     /// Force of the ground on the robot through the stance foot in single support
     /// (N, `(x, z)`): the rate of the robot's linear momentum minus its weight,
     /// `R = d/dt(Σ m_k ċ_k) + m g e_z`, with `q̈` the joint accelerations.
-    pub fn ground_reaction(
-        &self,
-        q: &Vector6<f64>,
-        qd: &Vector6<f64>,
-        qdd: &Vector6<f64>,
-    ) -> Vector2<f64> {
+    pub fn ground_reaction(&self, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> Vector2<f64> {
         let tree = self.tree();
         let tr = tree.trig(q);
         let (_, js) = tree.mass_moment(&tr);
@@ -177,9 +157,7 @@ impl Model {
             let (s, c) = (tr.sin[j], tr.cos[j]);
             centripetal -= ad[j] * ad[j] * (g_j * Vector2::new(s, c) + md * Vector2::new(c, -s));
         }
-        js * qdd
-            + centripetal
-            + Vector2::new(0.0, self.total_mass_kg() * self.params().gravity_m_s2)
+        js * qdd + centripetal + Vector2::new(0.0, self.total_mass_kg() * self.params().gravity_m_s2)
     }
 
     /// Centre of pressure of the ground reaction under the stance foot (m, forward
@@ -193,10 +171,6 @@ impl Model {
         let f = &self.params().foot;
         // Moments on the resting foot about the ankle (positive = toes down):
         // ground at (x, −h): −h R_x − x R_z; foot weight: x_f m_f g; ankle: −τ1. They sum to zero.
-        Some(
-            (-f.ankle_height_m * r.x + f.com_forward_m * f.mass_kg * self.params().gravity_m_s2
-                - tau1)
-                / r.y,
-        )
+        Some((-f.ankle_height_m * r.x + f.com_forward_m * f.mass_kg * self.params().gravity_m_s2 - tau1) / r.y)
     }
 }

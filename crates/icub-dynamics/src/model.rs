@@ -137,11 +137,7 @@ impl Model {
         let mut f = self.viscous.component_mul(qd);
         for i in 0..NJ {
             if self.coulomb[i] != 0.0 {
-                let s = if v > 0.0 {
-                    (qd[i] / v).tanh()
-                } else {
-                    sign0(qd[i])
-                };
+                let s = if v > 0.0 { (qd[i] / v).tanh() } else { sign0(qd[i]) };
                 f[i] += self.coulomb[i] * s;
             }
         }
@@ -156,17 +152,14 @@ impl Model {
 
     /// Forward dynamics `q̈ = M⁻¹ (τ − B q̇ − F − g)` (rad/s^2), by Cholesky.
     ///
-    /// Fails only if `M(q)` is numerically not positive definite (non-finite input).
-    pub fn forward_dynamics(
-        &self,
-        q: &Vector6<f64>,
-        qd: &Vector6<f64>,
-        tau: &Vector6<f64>,
-    ) -> Result<Vector6<f64>> {
+    /// Fails on a non-finite input (naming it), or if `M(q)` is numerically not positive definite.
+    pub fn forward_dynamics(&self, q: &Vector6<f64>, qd: &Vector6<f64>, tau: &Vector6<f64>) -> Result<Vector6<f64>> {
+        check_finite("q", q)?;
+        check_finite("qd", qd)?;
+        check_finite("tau", tau)?;
         let tr = self.tree.trig(q);
         let m = self.mass_matrix_trig(&tr);
-        let rhs =
-            tau - self.tree.coriolis_forces(&tr, qd) - self.tree.gravity(&tr) - self.friction(qd);
+        let rhs = tau - self.tree.coriolis_forces(&tr, qd) - self.tree.gravity(&tr) - self.friction(qd);
         match Cholesky::new(m) {
             Some(c) => Ok(c.solve(&rhs)),
             None => Err(DynamicsError::MassMatrixNotSpd { input: "q" }),
@@ -174,12 +167,7 @@ impl Model {
     }
 
     /// Inverse dynamics `τ = M q̈ + B q̇ + F + g` (N m).
-    pub fn inverse_dynamics(
-        &self,
-        q: &Vector6<f64>,
-        qd: &Vector6<f64>,
-        qdd: &Vector6<f64>,
-    ) -> Vector6<f64> {
+    pub fn inverse_dynamics(&self, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> Vector6<f64> {
         let tr = self.tree.trig(q);
         self.mass_matrix_trig(&tr) * qdd
             + self.tree.coriolis_forces(&tr, qd)
@@ -192,10 +180,7 @@ impl Model {
     pub fn energy(&self, q: &Vector6<f64>, qd: &Vector6<f64>) -> Energy {
         let tr = self.tree.trig(q);
         let kinetic_j = 0.5 * qd.dot(&(self.mass_matrix_trig(&tr) * qd));
-        Energy {
-            kinetic_j,
-            potential_j: self.tree.potential_energy(&tr),
-        }
+        Energy { kinetic_j, potential_j: self.tree.potential_energy(&tr) }
     }
 
     /// Joint positions (m) in the stance-ankle frame, rows `[x, z]`: stance
@@ -220,14 +205,12 @@ impl Model {
 
     /// Swing-ankle position (m) in the stance-ankle frame.
     pub fn swing_ankle(&self, q: &Vector6<f64>) -> Vector2<f64> {
-        self.tree
-            .distal_point(&self.tree.trig(q), link::SWING_SHANK)
+        self.tree.distal_point(&self.tree.trig(q), link::SWING_SHANK)
     }
 
     /// Jacobian `∂p_swing_ankle/∂q` (m/rad, 2 × 6). Report eq. 233 (upper rows of E2).
     pub fn swing_ankle_jacobian(&self, q: &Vector6<f64>) -> Matrix2x6<f64> {
-        self.tree
-            .distal_jacobian(&self.tree.trig(q), link::SWING_SHANK)
+        self.tree.distal_jacobian(&self.tree.trig(q), link::SWING_SHANK)
     }
 
     /// Whole-robot centre of mass (m): six links and the stance foot, both feet
@@ -245,8 +228,7 @@ impl Model {
     /// (`foot.com_forward_m`, `foot.com_up_m`; both feet stay flat), m. For balance margins.
     pub fn com_with_foot_offsets(&self, q: &Vector6<f64>) -> Vector2<f64> {
         let f = &self.params.foot;
-        self.com(q)
-            + 2.0 * f.mass_kg * Vector2::new(f.com_forward_m, f.com_up_m) / self.total_mass_kg
+        self.com(q) + 2.0 * f.mass_kg * Vector2::new(f.com_forward_m, f.com_up_m) / self.total_mass_kg
     }
 
     /// Linearised COG row at `q = 0`: `COG_x ≈ c · θ` (m/rad). With
@@ -254,12 +236,16 @@ impl Model {
     /// the formula before report eq. 240.
     pub fn cog_row(&self, include_stance_foot: bool) -> RowVector6<f64> {
         let (_, jac) = self.tree.mass_moment(&self.tree.trig(&Vector6::zeros()));
-        let mass = if include_stance_foot {
-            self.total_mass_kg
-        } else {
-            self.tree.total_mass_kg()
-        };
+        let mass = if include_stance_foot { self.total_mass_kg } else { self.tree.total_mass_kg() };
         jac.row(0) / mass
+    }
+}
+
+/// The first non-finite entry of an input, as an error naming it.
+pub(crate) fn check_finite(what: &'static str, v: &Vector6<f64>) -> Result<()> {
+    match v.iter().position(|x| !x.is_finite()) {
+        Some(index) => Err(DynamicsError::NonFiniteInput { what, index, value: v[index] }),
+        None => Ok(()),
     }
 }
 
@@ -348,7 +334,6 @@ fn lumped_links(p: &Params) -> [Link; NJ] {
         com_along_m: th.com_from_upper_joint_m,
         com_perp_m: -u * th.com_forward_m,
         inertia_kgm2: th.inertia_kgm2,
-        ..base
     };
     // α6 = α5 − θ6; the swing foot is a point mass at the swing ankle (SPEC section 2).
     let swing_shank = Link {
@@ -363,12 +348,5 @@ fn lumped_links(p: &Params) -> [Link; NJ] {
         ..base
     }
     .with_tip_mass(p.foot.mass_kg);
-    [
-        stance_shank,
-        stance_thigh,
-        pelvis,
-        trunk,
-        swing_thigh,
-        swing_shank,
-    ]
+    [stance_shank, stance_thigh, pelvis, trunk, swing_thigh, swing_shank]
 }

@@ -61,8 +61,8 @@ pub fn inverse_dynamics<const N: usize>(
             p0[k] = p0[p] + r;
             acc0[k] = acc0[p] + wd[p] * perp(r) - w[p] * w[p] * r;
         }
-        let rc = l.com_along_m * Vector2::new(a[k].sin(), a[k].cos())
-            + l.com_perp_m * Vector2::new(a[k].cos(), -a[k].sin());
+        let rc =
+            l.com_along_m * Vector2::new(a[k].sin(), a[k].cos()) + l.com_perp_m * Vector2::new(a[k].cos(), -a[k].sin());
         pc[k] = p0[k] + rc;
         accc[k] = acc0[k] + wd[k] * perp(rc) - w[k] * w[k] * rc;
     }
@@ -105,21 +105,14 @@ pub fn inverse_dynamics<const N: usize>(
 }
 
 /// Mass matrix by Newton-Euler columns: `M e_i = τ(q, 0, e_i) − τ(q, 0, 0)` (kg m^2).
-pub fn mass_matrix<const N: usize>(
-    links: &[Link; N],
-    gravity_m_s2: f64,
-    q: &SVector<f64, N>,
-) -> SMatrix<f64, N, N> {
+pub fn mass_matrix<const N: usize>(links: &[Link; N], gravity_m_s2: f64, q: &SVector<f64, N>) -> SMatrix<f64, N, N> {
     let zero = SVector::<f64, N>::zeros();
     let g = inverse_dynamics(links, gravity_m_s2, q, &zero, &zero);
     let mut m = SMatrix::<f64, N, N>::zeros();
     for i in 0..N {
         let mut e = zero;
         e[i] = 1.0;
-        m.set_column(
-            i,
-            &(inverse_dynamics(links, gravity_m_s2, q, &zero, &e) - g),
-        );
+        m.set_column(i, &(inverse_dynamics(links, gravity_m_s2, q, &zero, &e) - g));
     }
     m
 }

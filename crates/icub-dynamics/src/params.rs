@@ -22,14 +22,7 @@ const ICUB_V2_5: &str = include_str!("../params/icub_v2_5.toml");
 pub const NJ: usize = 6;
 
 /// Joint names in coordinate order (SPEC section 2).
-pub const JOINT_NAMES: [&str; NJ] = [
-    "stance_ankle",
-    "stance_knee",
-    "stance_hip",
-    "trunk",
-    "swing_hip",
-    "swing_knee",
-];
+pub const JOINT_NAMES: [&str; NJ] = ["stance_ankle", "stance_knee", "stance_hip", "trunk", "swing_hip", "swing_knee"];
 
 /// A leg segment between two joints. Its CoM position is measured from the
 /// segment's upper joint (knee for the shank, hip for the thigh).
@@ -150,14 +143,7 @@ pub struct TorqueLimits {
 impl TorqueLimits {
     /// The limits in coordinate order (SPEC section 2).
     pub fn as_array(&self) -> [Option<f64>; NJ] {
-        [
-            self.stance_ankle,
-            self.stance_knee,
-            self.stance_hip,
-            self.trunk,
-            self.swing_hip,
-            self.swing_knee,
-        ]
+        [self.stance_ankle, self.stance_knee, self.stance_hip, self.trunk, self.swing_hip, self.swing_knee]
     }
 }
 
@@ -219,45 +205,42 @@ impl Params {
         p
     }
 
-    /// Parses and validates TOML.
+    /// Parses and validates TOML. Errors name the key path and the line.
     pub fn from_toml_str(s: &str) -> ParamResult<Params> {
-        let p: Params = toml::from_str(s).map_err(|e| ParamError::Parse {
-            format: "TOML",
-            message: e.to_string(),
-        })?;
+        let de = toml::Deserializer::parse(s).map_err(|e| parse_error("TOML", "", e.to_string()))?;
+        let p: Params = serde_path_to_error::deserialize(de)
+            .map_err(|e| parse_error("TOML", &e.path().to_string(), e.into_inner().to_string()))?;
         p.validate()?;
         Ok(p)
     }
 
-    /// Parses and validates JSON.
+    /// Parses and validates JSON. Errors name the key path, line and column.
     pub fn from_json_str(s: &str) -> ParamResult<Params> {
-        let p: Params = serde_json::from_str(s).map_err(|e| ParamError::Parse {
-            format: "JSON",
-            message: e.to_string(),
-        })?;
+        let mut de = serde_json::Deserializer::from_str(s);
+        let p: Params = serde_path_to_error::deserialize(&mut de)
+            .map_err(|e| parse_error("JSON", &e.path().to_string(), e.into_inner().to_string()))?;
         p.validate()?;
         Ok(p)
     }
 
-    /// Reads a `.json` or `.toml` file and validates it.
+    /// Reads a `.json` or `.toml` file and validates it; errors name the file.
     pub fn from_file(path: impl AsRef<Path>) -> ParamResult<Params> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| ParamError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
-        match path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase)
-            .as_deref()
-        {
-            Some("json") => Params::from_json_str(&text),
-            Some("toml") => Params::from_toml_str(&text),
-            _ => Err(ParamError::UnknownFormat {
-                path: path.display().to_string(),
-            }),
-        }
+        let shown = path.display().to_string();
+        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        let parse: fn(&str) -> ParamResult<Params> = match ext.as_deref() {
+            Some("json") => Params::from_json_str,
+            Some("toml") => Params::from_toml_str,
+            _ => return Err(ParamError::UnknownFormat { path: shown }),
+        };
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ParamError::Io { path: shown.clone(), message: e.to_string() })?;
+        parse(&text).map_err(|e| match e {
+            ParamError::Parse { format, message } => {
+                ParamError::Parse { format, message: format!("{shown}: {message}") }
+            }
+            other => other,
+        })
     }
 
     /// TOML text of these parameters (round-trips through [`Params::from_toml_str`]).
@@ -279,10 +262,7 @@ impl Params {
         for (seg, s) in [("shank", &self.shank), ("thigh", &self.thigh)] {
             c.positive(&format!("{seg}.mass_kg"), s.mass_kg);
             c.positive(&format!("{seg}.length_m"), s.length_m);
-            c.finite(
-                &format!("{seg}.com_from_upper_joint_m"),
-                s.com_from_upper_joint_m,
-            );
+            c.finite(&format!("{seg}.com_from_upper_joint_m"), s.com_from_upper_joint_m);
             c.finite(&format!("{seg}.com_forward_m"), s.com_forward_m);
             c.non_negative(&format!("{seg}.inertia_kgm2"), s.inertia_kgm2);
         }
@@ -310,45 +290,25 @@ impl Params {
         c.non_negative("joints.coulomb_smoothing_rad_s", j.coulomb_smoothing_rad_s);
         for i in 0..NJ {
             c.non_negative(&format!("joints.armature_kgm2[{i}]"), j.armature_kgm2[i]);
-            c.non_negative(
-                &format!("joints.viscous_nms_per_rad[{i}]"),
-                j.viscous_nms_per_rad[i],
-            );
+            c.non_negative(&format!("joints.viscous_nms_per_rad[{i}]"), j.viscous_nms_per_rad[i]);
             c.non_negative(&format!("joints.coulomb_nm[{i}]"), j.coulomb_nm[i]);
             if let Some(lim) = j.torque_limit_nm.as_array()[i] {
                 c.positive(&format!("joints.torque_limit_nm[{i}]"), lim);
             }
-            c.finite(
-                &format!("joints.position_min_rad[{i}]"),
-                j.position_min_rad[i],
-            );
-            c.finite(
-                &format!("joints.position_max_rad[{i}]"),
-                j.position_max_rad[i],
-            );
+            c.finite(&format!("joints.position_min_rad[{i}]"), j.position_min_rad[i]);
+            c.finite(&format!("joints.position_max_rad[{i}]"), j.position_max_rad[i]);
         }
         c.done()?;
-        for i in 0..NJ {
-            if j.position_min_rad[i] >= j.position_max_rad[i] {
-                return Err(ParamError::LimitsOrder {
-                    joint: JOINT_NAMES[i],
-                    min: j.position_min_rad[i],
-                    max: j.position_max_rad[i],
-                });
+        for (i, joint) in JOINT_NAMES.iter().enumerate() {
+            let (min, max) = (j.position_min_rad[i], j.position_max_rad[i]);
+            if min >= max {
+                return Err(ParamError::LimitsOrder { joint, min, max });
             }
         }
         // A link with no inertia about its proximal joint makes M(q) singular.
         let about_joint = [
-            (
-                "trunk",
-                t.inertia_kgm2
-                    + t.mass_kg * (t.com_from_waist_m.powi(2) + self.d(t.com_forward_m).powi(2)),
-            ),
-            (
-                "pelvis",
-                p.inertia_kgm2
-                    + p.mass_kg * (p.com_from_hip_m.powi(2) + self.d(p.com_forward_m).powi(2)),
-            ),
+            ("trunk", t.inertia_kgm2 + t.mass_kg * (t.com_from_waist_m.powi(2) + self.d(t.com_forward_m).powi(2))),
+            ("pelvis", p.inertia_kgm2 + p.mass_kg * (p.com_from_hip_m.powi(2) + self.d(p.com_forward_m).powi(2))),
         ];
         for (seg, i) in about_joint {
             if i <= 0.0 {
@@ -364,6 +324,12 @@ impl Params {
     fn d(&self, forward_m: f64) -> f64 {
         if self.use_com_offsets { forward_m } else { 0.0 }
     }
+}
+
+/// A parse error whose message starts with the key path (when known).
+fn parse_error(format: &'static str, path: &str, message: String) -> ParamError {
+    let message = if path.is_empty() || path == "." { message } else { format!("at `{path}`: {message}") };
+    ParamError::Parse { format, message }
 }
 
 /// The iCub motors' reflected inertia per joint (kg m^2), in coordinate order;
@@ -384,30 +350,19 @@ impl Checker {
     }
     fn finite(&mut self, field: &str, v: f64) -> bool {
         if !v.is_finite() {
-            self.set(ParamError::NotFinite {
-                field: field.to_string(),
-                value: v,
-            });
+            self.set(ParamError::NotFinite { field: field.to_string(), value: v });
             return false;
         }
         true
     }
     fn positive(&mut self, field: &str, v: f64) {
         if self.finite(field, v) && v <= 0.0 {
-            self.set(ParamError::OutOfRange {
-                field: field.to_string(),
-                value: v,
-                expected: "> 0",
-            });
+            self.set(ParamError::OutOfRange { field: field.to_string(), value: v, expected: "> 0" });
         }
     }
     fn non_negative(&mut self, field: &str, v: f64) {
         if self.finite(field, v) && v < 0.0 {
-            self.set(ParamError::OutOfRange {
-                field: field.to_string(),
-                value: v,
-                expected: ">= 0",
-            });
+            self.set(ParamError::OutOfRange { field: field.to_string(), value: v, expected: ">= 0" });
         }
     }
     fn done(self) -> ParamResult<()> {

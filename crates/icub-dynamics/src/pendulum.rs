@@ -14,12 +14,7 @@ use nalgebra::Vector3;
 use crate::planar_tree::{Link, PlanarTree};
 
 /// Builds the pendulum as a planar tree with the tip mass lumped into rod 3.
-pub fn triple_rod_pendulum(
-    m_kg: f64,
-    l_m: f64,
-    tip_mass_kg: f64,
-    gravity_m_s2: f64,
-) -> PlanarTree<3> {
+pub fn triple_rod_pendulum(m_kg: f64, l_m: f64, tip_mass_kg: f64, gravity_m_s2: f64) -> PlanarTree<3> {
     let rod = |parent: Option<usize>| Link {
         parent,
         angle_parent: parent,
@@ -31,24 +26,11 @@ pub fn triple_rod_pendulum(
         com_perp_m: 0.0,
         inertia_kgm2: m_kg * l_m * l_m / 12.0,
     };
-    PlanarTree::new(
-        [
-            rod(None),
-            rod(Some(0)),
-            rod(Some(1)).with_tip_mass(tip_mass_kg),
-        ],
-        gravity_m_s2,
-    )
+    PlanarTree::new([rod(None), rod(Some(0)), rod(Some(1)).with_tip_mass(tip_mass_kg)], gravity_m_s2)
 }
 
 /// Report eq. 146, kinetic energy (J) in the report's absolute angles and rates.
-pub fn kinetic_energy_eq146(
-    m: f64,
-    l: f64,
-    tip: f64,
-    alpha_dot: &Vector3<f64>,
-    alpha: &Vector3<f64>,
-) -> f64 {
+pub fn kinetic_energy_eq146(m: f64, l: f64, tip: f64, alpha_dot: &Vector3<f64>, alpha: &Vector3<f64>) -> f64 {
     let (w1, w2, w3) = (alpha_dot[0], alpha_dot[1], alpha_dot[2]);
     let c12 = (alpha[1] - alpha[0]).cos();
     let c23 = (alpha[2] - alpha[1]).cos();
@@ -66,12 +48,7 @@ pub fn kinetic_energy_eq146(
             * tip
             * l
             * l
-            * (w1 * w1
-                + w2 * w2
-                + w3 * w3
-                + 2.0 * w1 * w2 * c12
-                + 2.0 * w2 * w3 * c23
-                + 2.0 * w1 * w3 * c13)
+            * (w1 * w1 + w2 * w2 + w3 * w3 + 2.0 * w1 * w2 * c12 + 2.0 * w2 * w3 * c23 + 2.0 * w1 * w3 * c13)
 }
 
 /// Potential energy (J) whose negative gradient is report eq. 142-144 (zero moments),

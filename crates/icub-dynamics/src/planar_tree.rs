@@ -76,13 +76,7 @@ impl Link {
         let inertia = self.inertia_kgm2
             + self.mass_kg * ((self.com_along_m - c).powi(2) + (self.com_perp_m - d).powi(2))
             + m_kg * ((self.length_m - c).powi(2) + d * d);
-        Link {
-            mass_kg: m,
-            com_along_m: c,
-            com_perp_m: d,
-            inertia_kgm2: inertia,
-            ..*self
-        }
+        Link { mass_kg: m, com_along_m: c, com_perp_m: d, inertia_kgm2: inertia, ..*self }
     }
 }
 
@@ -142,10 +136,7 @@ impl<const N: usize> PlanarTree<N> {
         let mut a0 = SVector::<f64, N>::zeros();
         for k in 0..N {
             if let Some(r) = links[k].angle_parent {
-                assert!(
-                    r < k,
-                    "planar tree: angle parent {r} of link {k} must precede it"
-                );
+                assert!(r < k, "planar tree: angle parent {r} of link {k} must precede it");
                 let row = t.row(r).into_owned();
                 t.set_row(k, &row);
                 a0[k] = a0[r];
@@ -189,17 +180,7 @@ impl<const N: usize> PlanarTree<N> {
                 }
             }
         }
-        PlanarTree {
-            links,
-            t,
-            a0,
-            p,
-            q,
-            grav_cos,
-            grav_sin,
-            gravity_m_s2,
-            ancestors,
-        }
+        PlanarTree { links, t, a0, p, q, grav_cos, grav_sin, gravity_m_s2, ancestors }
     }
 
     pub fn links(&self) -> &[Link; N] {
@@ -281,8 +262,7 @@ impl<const N: usize> PlanarTree<N> {
     pub fn gravity_abs(&self, tr: &Trig<N>) -> SVector<f64, N> {
         let mut g = SVector::<f64, N>::zeros();
         for j in 0..N {
-            g[j] =
-                self.gravity_m_s2 * (self.grav_sin[j] * tr.cos[j] - self.grav_cos[j] * tr.sin[j]);
+            g[j] = self.gravity_m_s2 * (self.grav_sin[j] * tr.cos[j] - self.grav_cos[j] * tr.sin[j]);
         }
         g
     }
@@ -390,10 +370,7 @@ impl<const N: usize> PlanarTree<N> {
         let mut jac_abs = SMatrix::<f64, 2, N>::zeros();
         for j in 0..N {
             if j == k || self.ancestors[k][j] {
-                jac_abs.set_column(
-                    j,
-                    &(self.links[j].length_m * Vector2::new(tr.cos[j], -tr.sin[j])),
-                );
+                jac_abs.set_column(j, &(self.links[j].length_m * Vector2::new(tr.cos[j], -tr.sin[j])));
             }
         }
         jac_abs * self.t

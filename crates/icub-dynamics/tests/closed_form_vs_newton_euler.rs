@@ -18,10 +18,7 @@ fn random_state(model: &Model, rng: &mut ChaCha8Rng) -> (Vector6<f64>, Vector6<f
 fn models() -> Vec<(&'static str, Model)> {
     let mut offsets = Params::icub();
     offsets.use_com_offsets = true;
-    vec![
-        ("report model (on-axis CoMs)", Model::icub()),
-        ("with CoM offsets", Model::new(offsets).unwrap()),
-    ]
+    vec![("report model (on-axis CoMs)", Model::icub()), ("with CoM offsets", Model::new(offsets).unwrap())]
 }
 
 /// Tolerance: entries of M are O(1) kg m^2 and torques O(100) N m; both
@@ -33,18 +30,9 @@ fn inverse_dynamics_agrees_to_1e12() {
         for _ in 0..1000 {
             let (q, qd, qdd) = random_state(&model, &mut rng);
             let closed = model.inverse_dynamics(&q, &qd, &qdd);
-            let ne = newton_euler::inverse_dynamics(
-                model.links(),
-                model.params().gravity_m_s2,
-                &q,
-                &qd,
-                &qdd,
-            );
+            let ne = newton_euler::inverse_dynamics(model.links(), model.params().gravity_m_s2, &q, &qd, &qdd);
             let err = (closed - ne).amax() / (1.0 + ne.amax());
-            assert!(
-                err < 1e-12,
-                "{name}: closed form vs Newton-Euler {err:e} at q = {q}"
-            );
+            assert!(err < 1e-12, "{name}: closed form vs Newton-Euler {err:e} at q = {q}");
         }
     }
 }

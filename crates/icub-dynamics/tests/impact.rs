@@ -43,29 +43,16 @@ fn touchdown_state(model: &Model, rng: &mut ChaCha8Rng) -> (Vector6<f64>, Vector
 
 /// Angular momentum of the whole robot about `o` (kg m^2/s, positive in the
 /// sense of increasing angle), from link CoM velocities by central differences.
-fn angular_momentum(
-    model: &Model,
-    q: &Vector6<f64>,
-    qd: &Vector6<f64>,
-    pd: Vector2<f64>,
-    o: Vector2<f64>,
-) -> f64 {
+fn angular_momentum(model: &Model, q: &Vector6<f64>, qd: &Vector6<f64>, pd: Vector2<f64>, o: Vector2<f64>) -> f64 {
     let h = 1e-6;
-    let (cp, cm) = (
-        model.link_coms(&(q + h * qd)),
-        model.link_coms(&(q - h * qd)),
-    );
-    let (ap, am) = (
-        model.absolute_angles(&(q + h * qd)),
-        model.absolute_angles(&(q - h * qd)),
-    );
+    let (cp, cm) = (model.link_coms(&(q + h * qd)), model.link_coms(&(q - h * qd)));
+    let (ap, am) = (model.absolute_angles(&(q + h * qd)), model.absolute_angles(&(q - h * qd)));
     let c = model.link_coms(q);
     let mut l = 0.0;
     for (k, link) in model.links().iter().enumerate() {
         let v = (cp[k] - cm[k]) / (2.0 * h) + pd;
         let r = c[k] - o;
-        l += link.mass_kg * (r.y * v.x - r.x * v.y)
-            + link.inertia_kgm2 * (ap[k] - am[k]) / (2.0 * h);
+        l += link.mass_kg * (r.y * v.x - r.x * v.y) + link.inertia_kgm2 * (ap[k] - am[k]) / (2.0 * h);
     }
     // The stance foot point mass at the origin moves with pd after the impact.
     let r = -o;
@@ -93,10 +80,7 @@ fn impact_physics_on_random_touchdowns() {
             // Swing ankle at rest after the impact (before relabelling): J q̇⁺ + ṗ⁺ = 0.
             let pd = info.old_stance_ankle_velocity_m_s;
             let v_ankle = model.swing_ankle_jacobian(&q) * info.qd_plus_unrelabelled + pd;
-            assert!(
-                v_ankle.amax() < 1e-10,
-                "swing ankle velocity after impact {v_ankle}"
-            );
+            assert!(v_ankle.amax() < 1e-10, "swing ankle velocity after impact {v_ankle}");
             // Kinetic energy does not increase.
             assert!(info.kinetic_after_j <= info.kinetic_before_j * (1.0 + 1e-12));
             // Post-impact energy in the relabelled coordinates equals the unpinned energy
@@ -115,10 +99,7 @@ fn impact_physics_on_random_touchdowns() {
                 let o = info.step_m;
                 let before = angular_momentum(&model, &q, &qd, Vector2::zeros(), o);
                 let after = angular_momentum(&model, &q, &info.qd_plus_unrelabelled, pd, o);
-                assert!(
-                    (before - after).abs() < 1e-7 * (1.0 + before.abs()),
-                    "H {before} -> {after}"
-                );
+                assert!((before - after).abs() < 1e-7 * (1.0 + before.abs()), "H {before} -> {after}");
             }
             // Eq. 195: F2 = -(E2 Me⁻¹ E2ᵀ)⁻¹ E2 q̇⁻, checked with an explicit inverse.
             let me = model.unpinned_mass_matrix(&q);
@@ -131,10 +112,7 @@ fn impact_physics_on_random_touchdowns() {
             // Impulse-momentum: the change of linear momentum equals the impulse.
             let js = model.com_jacobian(&q) * model.total_mass_kg();
             let dp = js * (info.qd_plus_unrelabelled - qd) + model.total_mass_kg() * pd;
-            assert!(
-                (dp - info.impulse_ns).amax() < 1e-9 * (1.0 + f2.amax()),
-                "momentum change {dp} vs impulse {f2}"
-            );
+            assert!((dp - info.impulse_ns).amax() < 1e-9 * (1.0 + f2.amax()), "momentum change {dp} vs impulse {f2}");
         }
     }
 }
@@ -176,8 +154,7 @@ fn ground_reaction_and_centre_of_pressure() {
     let cop = model.centre_of_pressure(tau[0], &r).unwrap();
     // Static: the CoP is under the COM of the robot with the foot at its true CoM.
     let f = &model.params().foot;
-    let com_x = (model.com(&q).x * model.total_mass_kg() + f.mass_kg * f.com_forward_m)
-        / model.total_mass_kg();
+    let com_x = (model.com(&q).x * model.total_mass_kg() + f.mass_kg * f.com_forward_m) / model.total_mass_kg();
     assert!((cop - com_x).abs() < 1e-9, "cop {cop} vs com {com_x}");
 
     // Dynamic: R - m g = d/dt (m v_com), with the COM velocity differenced along a trajectory.
@@ -195,9 +172,6 @@ fn ground_reaction_and_centre_of_pressure() {
         let dpdt = (v(h) - v(-h)) / (2.0 * h);
         let want = dpdt + Vector2::new(0.0, w);
         let got = model.ground_reaction(&q, &qd, &qdd);
-        assert!(
-            (got - want).amax() < 1e-5 * (1.0 + want.amax()),
-            "{got} vs {want}"
-        );
+        assert!((got - want).amax() < 1e-5 * (1.0 + want.amax()), "{got} vs {want}");
     }
 }

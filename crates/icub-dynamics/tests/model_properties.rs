@@ -34,14 +34,7 @@ fn random_v(max: f64, rng: &mut impl Rng) -> Vector6<f64> {
 fn q_strategy() -> impl Strategy<Value = Vector6<f64>> {
     let p = Params::icub();
     let (lo, hi) = (p.joints.position_min_rad, p.joints.position_max_rad);
-    (
-        lo[0]..hi[0],
-        lo[1]..hi[1],
-        lo[2]..hi[2],
-        lo[3]..hi[3],
-        lo[4]..hi[4],
-        lo[5]..hi[5],
-    )
+    (lo[0]..hi[0], lo[1]..hi[1], lo[2]..hi[2], lo[3]..hi[3], lo[4]..hi[4], lo[5]..hi[5])
         .prop_map(|(a, b, c, d, e, f)| Vector6::new(a, b, c, d, e, f))
 }
 
@@ -78,22 +71,12 @@ fn mdot_minus_2b_is_skew_symmetric() {
             let qd = random_v(3.0, &mut rng);
             let n = mdot(&model, &q, &qd, 1e-5) - 2.0 * model.coriolis_matrix(&q, &qd);
             let scale = 1.0 + n.amax();
-            assert!(
-                (n + n.transpose()).amax() / scale < 1e-8,
-                "{name}: N + Nᵀ = {}",
-                n + n.transpose()
-            );
+            assert!((n + n.transpose()).amax() / scale < 1e-8, "{name}: N + Nᵀ = {}", n + n.transpose());
             let passivity = qd.dot(&(n * qd)).abs() / (scale * qd.norm_squared());
-            assert!(
-                passivity < 1e-8,
-                "{name}: qdᵀ N qd / (|N| |qd|²) = {passivity:e}"
-            );
+            assert!(passivity < 1e-8, "{name}: qdᵀ N qd / (|N| |qd|²) = {passivity:e}");
             // B q̇ from the matrix equals the direct Coriolis forces.
             let direct = model.coriolis_forces(&q, &qd);
-            assert!(
-                (model.coriolis_matrix(&q, &qd) * qd - direct).amax()
-                    < 1e-12 * (1.0 + direct.amax())
-            );
+            assert!((model.coriolis_matrix(&q, &qd) * qd - direct).amax() < 1e-12 * (1.0 + direct.amax()));
         }
     }
 }
@@ -112,11 +95,7 @@ fn gravity_is_the_gradient_of_the_potential() {
                 e[i] = h;
                 let v = |q: Vector6<f64>| model.energy(&q, &Vector6::zeros()).potential_j;
                 let fd = (v(q + e) - v(q - e)) / (2.0 * h);
-                assert!(
-                    (fd - g[i]).abs() < 1e-6 * (1.0 + g[i].abs()),
-                    "{name}: dV/dq{i} = {fd}, g = {}",
-                    g[i]
-                );
+                assert!((fd - g[i]).abs() < 1e-6 * (1.0 + g[i].abs()), "{name}: dV/dq{i} = {fd}, g = {}", g[i]);
             }
         }
     }
@@ -146,10 +125,7 @@ fn mass_matrix_matches_kinetic_energy_of_the_links() {
             }
             t += 0.5 * qd.dot(&arm.component_mul(&qd));
             let ke = model.energy(&q, &qd).kinetic_j;
-            assert!(
-                (t - ke).abs() < 1e-8 * (1.0 + ke),
-                "{name}: links {t} vs ½qdᵀMqd {ke}"
-            );
+            assert!((t - ke).abs() < 1e-8 * (1.0 + ke), "{name}: links {t} vs ½qdᵀMqd {ke}");
         }
     }
 }
@@ -168,16 +144,11 @@ fn coriolis_forces_match_lagrange_terms() {
             for i in 0..6 {
                 let mut e = Vector6::zeros();
                 e[i] = h;
-                dtdq[i] = (model.energy(&(q + e), &qd).kinetic_j
-                    - model.energy(&(q - e), &qd).kinetic_j)
-                    / (2.0 * h);
+                dtdq[i] = (model.energy(&(q + e), &qd).kinetic_j - model.energy(&(q - e), &qd).kinetic_j) / (2.0 * h);
             }
             let lagrange = mdot(&model, &q, &qd, h) * qd - dtdq;
             let b = model.coriolis_forces(&q, &qd);
-            assert!(
-                (lagrange - b).amax() < 1e-6 * (1.0 + b.amax()),
-                "{name}: {lagrange} vs {b}"
-            );
+            assert!((lagrange - b).amax() < 1e-6 * (1.0 + b.amax()), "{name}: {lagrange} vs {b}");
         }
     }
 }
@@ -192,10 +163,7 @@ fn forward_and_inverse_dynamics_round_trip() {
             let tau = random_v(60.0, &mut rng);
             let qdd = model.forward_dynamics(&q, &qd, &tau).unwrap();
             let back = model.inverse_dynamics(&q, &qd, &qdd);
-            assert!(
-                (back - tau).amax() < 1e-9 * (1.0 + tau.amax()),
-                "{name}: τ {tau} → {back}"
-            );
+            assert!((back - tau).amax() < 1e-9 * (1.0 + tau.amax()), "{name}: τ {tau} → {back}");
         }
     }
 }
@@ -205,11 +173,7 @@ fn forward_dynamics_rejects_non_finite_state() {
     let model = Model::icub();
     let mut q = Vector6::zeros();
     q[2] = f64::NAN;
-    assert!(
-        model
-            .forward_dynamics(&q, &Vector6::zeros(), &Vector6::zeros())
-            .is_err()
-    );
+    assert!(model.forward_dynamics(&q, &Vector6::zeros(), &Vector6::zeros()).is_err());
 }
 
 /// Jacobians of the swing ankle and the whole-robot COM against central differences
@@ -228,10 +192,7 @@ fn jacobians_match_finite_differences() {
                 e[i] = h;
                 let fa = (model.swing_ankle(&(q + e)) - model.swing_ankle(&(q - e))) / (2.0 * h);
                 let fc = (model.com(&(q + e)) - model.com(&(q - e))) / (2.0 * h);
-                assert!(
-                    (fa - ja.column(i)).amax() < 1e-8,
-                    "{name}: swing ankle column {i}"
-                );
+                assert!((fa - ja.column(i)).amax() < 1e-8, "{name}: swing ankle column {i}");
                 assert!((fc - jc.column(i)).amax() < 1e-8, "{name}: COM column {i}");
             }
         }
@@ -260,10 +221,7 @@ fn kinematics_follow_spec_section_2() {
     let sknee = hip + l2 * e(a5);
     let sankle = sknee + l1 * e(a6);
     let jp = model.joint_positions(&q);
-    for (got, want) in jp
-        .iter()
-        .zip([Vector2::zeros(), knee, hip, waist, sknee, sankle])
-    {
+    for (got, want) in jp.iter().zip([Vector2::zeros(), knee, hip, waist, sknee, sankle]) {
         assert!((got - want).amax() < 1e-15, "{got} vs {want}");
     }
     assert!((model.swing_ankle(&q) - sankle).amax() < 1e-15);
@@ -284,10 +242,7 @@ fn com_counts_the_stance_foot() {
         sum += l.mass_kg * c;
     }
     let total = model.links().iter().map(|l| l.mass_kg).sum::<f64>() + model.params().foot.mass_kg;
-    assert!(
-        (model.total_mass_kg() - 33.0617).abs() < 1e-4,
-        "URDF total mass"
-    );
+    assert!((model.total_mass_kg() - 33.0617).abs() < 1e-4, "URDF total mass");
     assert!((model.com(&q) - sum / total).amax() < 1e-15);
 }
 
@@ -301,26 +256,27 @@ fn friction_is_viscous_plus_coulomb() {
     assert_eq!(f, Vector6::new(2.5, -0.5, 0.0, 0.0, 0.0, 6.0));
     assert_eq!(model.friction(&Vector6::zeros()), Vector6::zeros());
     p.joints.coulomb_smoothing_rad_s = 0.1;
-    let smooth = Model::new(p)
-        .unwrap()
-        .friction(&Vector6::new(0.1, 0.0, 0.0, 0.0, 0.0, 0.0));
+    let smooth = Model::new(p).unwrap().friction(&Vector6::new(0.1, 0.0, 0.0, 0.0, 0.0, 0.0));
     assert!((smooth[0] - (0.1 + 0.5 * 1f64.tanh())).abs() < 1e-15);
-    assert_eq!(
-        Model::icub().friction(&Vector6::repeat(1.0)),
-        Vector6::zeros()
-    );
+    assert_eq!(Model::icub().friction(&Vector6::repeat(1.0)), Vector6::zeros());
 }
 
 #[test]
 fn armature_adds_to_the_diagonal() {
     let q = Vector6::new(0.1, -0.4, 0.3, -0.2, 0.5, -0.7);
-    let diff = Model::new(Params::icub_with_armature())
-        .unwrap()
-        .mass_matrix(&q)
-        - Model::icub().mass_matrix(&q);
-    assert!(
-        (diff - Matrix6::from_diagonal(&Vector6::from(icub_dynamics::params::ICUB_ARMATURE_KGM2)))
-            .amax()
-            < 1e-15
-    );
+    let diff = Model::new(Params::icub_with_armature()).unwrap().mass_matrix(&q) - Model::icub().mass_matrix(&q);
+    assert!((diff - Matrix6::from_diagonal(&Vector6::from(icub_dynamics::params::ICUB_ARMATURE_KGM2))).amax() < 1e-15);
+}
+
+#[test]
+fn non_finite_inputs_are_named() {
+    let model = Model::icub();
+    let z = Vector6::zeros();
+    let mut bad = Vector6::zeros();
+    bad[4] = f64::INFINITY;
+    let msg = model.forward_dynamics(&z, &bad, &z).unwrap_err().to_string();
+    assert!(msg.contains("qd") && msg.contains('4'), "{msg}");
+    let msg = model.forward_dynamics(&z, &z, &bad).unwrap_err().to_string();
+    assert!(msg.contains("tau"), "{msg}");
+    assert!(model.impact(&bad, &z).is_err());
 }

@@ -24,26 +24,10 @@ fn lumped_links_match_the_data_file() {
         // The data file rounds to 6 significant digits.
         let close = |x: f64, y: f64| (x - y).abs() <= 1e-6 * (1.0 + y.abs()) + 1e-6;
         assert!(close(a.mass_kg, f("mass_kg").unwrap()), "link {k} mass");
-        assert!(
-            close(a.length_m, f("length_m").unwrap_or(0.0)),
-            "link {k} length"
-        );
-        assert!(
-            close(a.com_along_m, f("com_m").unwrap()),
-            "link {k} com {} vs {}",
-            a.com_along_m,
-            row["com_m"]
-        );
-        assert!(
-            close(a.inertia_kgm2, f("inertia_kgm2").unwrap()),
-            "link {k} inertia {}",
-            a.inertia_kgm2
-        );
-        assert!(
-            close(b.com_perp_m, f("com_perp_m").unwrap()),
-            "link {k} com_perp {}",
-            b.com_perp_m
-        );
+        assert!(close(a.length_m, f("length_m").unwrap_or(0.0)), "link {k} length");
+        assert!(close(a.com_along_m, f("com_m").unwrap()), "link {k} com {} vs {}", a.com_along_m, row["com_m"]);
+        assert!(close(a.inertia_kgm2, f("inertia_kgm2").unwrap()), "link {k} inertia {}", a.inertia_kgm2);
+        assert!(close(b.com_perp_m, f("com_perp_m").unwrap()), "link {k} com_perp {}", b.com_perp_m);
         assert_eq!(a.com_perp_m, 0.0, "on-axis model");
         assert_eq!(a.mass_kg, b.mass_kg, "offsets move CoMs only");
         // Re-lumping the swing shank and foot with or without the perpendicular
@@ -60,24 +44,11 @@ fn cog_row_matches_the_data_file() {
     let data = data_file();
     let cog = &data["cog_linearisation"];
     let model = Model::icub();
-    for (key, include_foot) in [
-        ("this_model", false),
-        ("this_model_including_stance_foot_mass", true),
-    ] {
-        let want: Vec<f64> = cog[key]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|v| v.as_f64().unwrap())
-            .collect();
+    for (key, include_foot) in [("this_model", false), ("this_model_including_stance_foot_mass", true)] {
+        let want: Vec<f64> = cog[key].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
         let got = model.cog_row(include_foot);
         for i in 0..6 {
-            assert!(
-                (got[i] - want[i]).abs() < 2e-6,
-                "{key}[{i}]: {} vs {}",
-                got[i],
-                want[i]
-            );
+            assert!((got[i] - want[i]).abs() < 2e-6, "{key}[{i}]: {} vs {}", got[i], want[i]);
         }
     }
 }
@@ -89,24 +60,15 @@ fn json_and_toml_round_trip() {
     assert_eq!(Params::from_toml_str(&p.to_toml_string()).unwrap(), p);
     let dir = std::env::temp_dir().join(format!("icub-params-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for (name, text) in [
-        ("p.json", p.to_json_string()),
-        ("p.toml", p.to_toml_string()),
-    ] {
+    for (name, text) in [("p.json", p.to_json_string()), ("p.toml", p.to_toml_string())] {
         let path = dir.join(name);
         std::fs::write(&path, text).unwrap();
         assert_eq!(Params::from_file(&path).unwrap(), p);
     }
     let bad = dir.join("p.yaml");
     std::fs::write(&bad, "x").unwrap();
-    assert!(matches!(
-        Params::from_file(&bad),
-        Err(ParamError::UnknownFormat { .. })
-    ));
-    assert!(matches!(
-        Params::from_file(dir.join("missing.json")),
-        Err(ParamError::Io { .. })
-    ));
+    assert!(matches!(Params::from_file(&bad), Err(ParamError::UnknownFormat { .. })));
+    assert!(matches!(Params::from_file(dir.join("missing.json")), Err(ParamError::Io { .. })));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -127,27 +89,15 @@ fn err_of(edit: impl Fn(&mut toml::Table)) -> String {
 fn invalid_values_name_the_field() {
     let set = |seg: &'static str, key: &'static str, v: f64| {
         move |t: &mut toml::Table| {
-            t[seg]
-                .as_table_mut()
-                .unwrap()
-                .insert(key.into(), toml::Value::Float(v));
+            t[seg].as_table_mut().unwrap().insert(key.into(), toml::Value::Float(v));
         }
     };
     let cases = [
         (err_of(set("shank", "mass_kg", -1.0)), "shank.mass_kg"),
         (err_of(set("thigh", "length_m", 0.0)), "thigh.length_m"),
-        (
-            err_of(set("trunk", "inertia_kgm2", -0.1)),
-            "trunk.inertia_kgm2",
-        ),
-        (
-            err_of(set("pelvis", "com_from_hip_m", f64::NAN)),
-            "pelvis.com_from_hip_m",
-        ),
-        (
-            err_of(set("foot", "mass_kg", f64::INFINITY)),
-            "foot.mass_kg",
-        ),
+        (err_of(set("trunk", "inertia_kgm2", -0.1)), "trunk.inertia_kgm2"),
+        (err_of(set("pelvis", "com_from_hip_m", f64::NAN)), "pelvis.com_from_hip_m"),
+        (err_of(set("foot", "mass_kg", f64::INFINITY)), "foot.mass_kg"),
         (
             err_of(|t| {
                 t.insert("gravity_m_s2".into(), toml::Value::Float(0.0));
@@ -159,9 +109,7 @@ fn invalid_values_name_the_field() {
         assert!(msg.contains(field), "message {msg:?} does not name {field}");
     }
     let msg = err_of(|t| {
-        t["joints"].as_table_mut().unwrap()["armature_kgm2"]
-            .as_array_mut()
-            .unwrap()[2] = toml::Value::Float(-1.0)
+        t["joints"].as_table_mut().unwrap()["armature_kgm2"].as_array_mut().unwrap()[2] = toml::Value::Float(-1.0)
     });
     assert!(msg.contains("joints.armature_kgm2[2]"), "{msg}");
     let msg = err_of(|t| {
@@ -180,19 +128,30 @@ fn invalid_values_name_the_field() {
 #[test]
 fn unknown_and_missing_keys_are_errors() {
     let msg = err_of(|t| {
-        t["shank"]
-            .as_table_mut()
-            .unwrap()
-            .insert("mass_lb".into(), toml::Value::Float(3.0));
+        t["shank"].as_table_mut().unwrap().insert("mass_lb".into(), toml::Value::Float(3.0));
     });
     assert!(msg.contains("mass_lb"), "{msg}");
     let msg = err_of(|t| {
         t["thigh"].as_table_mut().unwrap().remove("inertia_kgm2");
     });
     assert!(msg.contains("inertia_kgm2"), "{msg}");
-    let json = Params::icub()
-        .to_json_string()
-        .replace("\"trunk\"", "\"torso\"");
+    let json = Params::icub().to_json_string().replace("\"trunk\"", "\"torso\"");
     let msg = Params::from_json_str(&json).unwrap_err().to_string();
     assert!(msg.contains("torso"), "{msg}");
+}
+
+#[test]
+fn parse_errors_name_the_key_path_and_the_file() {
+    let text = Params::icub().to_toml_string().replace("[shank]", "[shank]\ncolour = 3");
+    let msg = Params::from_toml_str(&text).unwrap_err().to_string();
+    assert!(msg.contains("shank") && msg.contains("colour"), "{msg}");
+    let dir = std::env::temp_dir().join(format!("icub-parse-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bad.toml");
+    std::fs::write(&path, &text).unwrap();
+    let msg = Params::from_file(&path).unwrap_err().to_string();
+    assert!(msg.contains("bad.toml") && msg.contains("colour"), "{msg}");
+    // The extension is checked before the file is read.
+    assert!(matches!(Params::from_file(dir.join("missing.yaml")), Err(ParamError::UnknownFormat { .. })));
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -45,12 +45,7 @@ impl JointPd {
     /// `kp`, `kd` per joint: N m/rad and N m s/rad with gravity feedforward;
     /// 1/s^2 and 1/s with computed torque.
     pub fn new(model: Model, kp: Vector6<f64>, kd: Vector6<f64>, feedforward: Feedforward) -> Self {
-        JointPd {
-            model,
-            kp,
-            kd,
-            feedforward,
-        }
+        JointPd { model, kp, kd, feedforward }
     }
 
     /// Computed torque placing every joint's error poles at `-wn` with damping `zeta`.

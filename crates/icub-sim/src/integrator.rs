@@ -61,10 +61,7 @@ mod tests {
             (q[0] - 1f64.cos()).abs()
         };
         let ratio = err(20) / err(40);
-        assert!(
-            (ratio - 16.0).abs() < 1.0,
-            "RK4 error ratio {ratio}, expected about 16"
-        );
+        assert!((ratio - 16.0).abs() < 1.0, "RK4 error ratio {ratio}, expected about 16");
     }
 
     #[test]
@@ -78,9 +75,6 @@ mod tests {
             (q[0] - 1f64.cos()).abs()
         };
         let ratio = err(200) / err(400);
-        assert!(
-            (ratio - 2.0).abs() < 0.2,
-            "Euler error ratio {ratio}, expected about 2"
-        );
+        assert!((ratio - 2.0).abs() < 0.2, "Euler error ratio {ratio}, expected about 2");
     }
 }

@@ -96,19 +96,10 @@ impl std::fmt::Display for Outcome {
         match self {
             Outcome::Completed => write!(f, "completed"),
             Outcome::Fell { reason } => write!(f, "fell: {reason}"),
-            Outcome::Slipped {
-                tangential_n,
-                normal_n,
-            } => {
-                write!(
-                    f,
-                    "slipped: tangential {tangential_n:.2} N against normal {normal_n:.2} N"
-                )
+            Outcome::Slipped { tangential_n, normal_n } => {
+                write!(f, "slipped: tangential {tangential_n:.2} N against normal {normal_n:.2} N")
             }
-            Outcome::FootTipped { cop_m } => write!(
-                f,
-                "foot tipped: centre of pressure at {cop_m:.4} m, off the sole"
-            ),
+            Outcome::FootTipped { cop_m } => write!(f, "foot tipped: centre of pressure at {cop_m:.4} m, off the sole"),
             Outcome::FootLifted { normal_n } => {
                 write!(f, "stance foot lifted: normal force {normal_n:.2} N")
             }

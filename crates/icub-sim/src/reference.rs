@@ -14,33 +14,17 @@ pub struct RefSample {
 /// Why a gait cannot produce a reference.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum GaitError {
-    #[error(
-        "{what} is out of reach: distance {distance_m:.4} m exceeds the leg length {reach_m:.4} m"
-    )]
-    Unreachable {
-        what: &'static str,
-        distance_m: f64,
-        reach_m: f64,
-    },
+    #[error("{what} is out of reach: distance {distance_m:.4} m exceeds the leg length {reach_m:.4} m")]
+    Unreachable { what: &'static str, distance_m: f64, reach_m: f64 },
     #[error("gait parameter `{field}` = {value} is invalid ({expected})")]
-    InvalidParameter {
-        field: &'static str,
-        value: f64,
-        expected: &'static str,
-    },
+    InvalidParameter { field: &'static str, value: f64, expected: &'static str },
 }
 
 /// A joint-space reference for the single-support model.
 pub trait Reference {
     /// Plans step `step` (0-based) from the actual state just after the impact
     /// that began it (or the initial state), in that step's stance-leg coordinates.
-    fn begin_step(
-        &mut self,
-        model: &Model,
-        step: usize,
-        q: &Vector6<f64>,
-        qd: &Vector6<f64>,
-    ) -> Result<(), GaitError>;
+    fn begin_step(&mut self, model: &Model, step: usize, q: &Vector6<f64>, qd: &Vector6<f64>) -> Result<(), GaitError>;
 
     /// The reference `t_step_s` seconds after the current step began.
     fn sample(&self, t_step_s: f64) -> Result<RefSample, GaitError>;
@@ -51,19 +35,10 @@ pub trait Reference {
 pub struct HoldPose(pub Vector6<f64>);
 
 impl Reference for HoldPose {
-    fn begin_step(
-        &mut self,
-        _: &Model,
-        _: usize,
-        _: &Vector6<f64>,
-        _: &Vector6<f64>,
-    ) -> Result<(), GaitError> {
+    fn begin_step(&mut self, _: &Model, _: usize, _: &Vector6<f64>, _: &Vector6<f64>) -> Result<(), GaitError> {
         Ok(())
     }
     fn sample(&self, _: f64) -> Result<RefSample, GaitError> {
-        Ok(RefSample {
-            q: self.0,
-            ..RefSample::default()
-        })
+        Ok(RefSample { q: self.0, ..RefSample::default() })
     }
 }

@@ -80,11 +80,7 @@ impl Default for SimOptions {
 #[derive(Debug, thiserror::Error)]
 pub enum SimError {
     #[error("simulation option `{field}` = {value} is invalid ({expected})")]
-    InvalidOption {
-        field: &'static str,
-        value: f64,
-        expected: &'static str,
-    },
+    InvalidOption { field: &'static str, value: f64, expected: &'static str },
     #[error("initial state `{field}` has a non-finite entry")]
     NonFiniteInitialState { field: &'static str },
     #[error("writing the log failed at t = {t_s} s: {source}")]
@@ -97,13 +93,7 @@ pub const MAX_CONTROL_STEPS: f64 = 86_400_000.0;
 
 impl SimOptions {
     pub fn validate(&self) -> Result<(), SimError> {
-        let bad = |field, value, expected| {
-            Err(SimError::InvalidOption {
-                field,
-                value,
-                expected,
-            })
-        };
+        let bad = |field, value, expected| Err(SimError::InvalidOption { field, value, expected });
         if !(self.dt_control_s.is_finite() && self.dt_control_s > 0.0 && self.dt_control_s <= 0.1) {
             return bad("dt_control_s", self.dt_control_s, "0 < dt <= 0.1 s");
         }
@@ -114,11 +104,7 @@ impl SimOptions {
             return bad("duration_s", self.duration_s, ">= 0");
         }
         if self.duration_s / self.dt_control_s > MAX_CONTROL_STEPS {
-            return bad(
-                "duration_s",
-                self.duration_s,
-                "at most 8.64e7 control periods",
-            );
+            return bad("duration_s", self.duration_s, "at most 8.64e7 control periods");
         }
         if !(self.friction_coefficient.is_finite() && self.friction_coefficient >= 0.0) {
             return bad("friction_coefficient", self.friction_coefficient, ">= 0");
@@ -167,10 +153,7 @@ pub fn simulate(
     }
     let model = plant_model;
     let limits = model.params().joints.torque_limit_nm.as_array();
-    let sole = (
-        -model.params().foot.sole_back_m,
-        model.params().foot.sole_front_m,
-    );
+    let sole = (-model.params().foot.sole_back_m, model.params().foot.sole_front_m);
     let ground_z = -model.params().foot.ankle_height_m;
     let n_ticks = (options.duration_s / options.dt_control_s).round() as u64;
     let h = options.dt_control_s / options.substeps as f64;
@@ -186,14 +169,11 @@ pub fn simulate(
     let mut samples = 0usize;
     let mut t = 0.0;
 
-    let rec =
-        |r: std::io::Result<()>, t_s: f64| r.map_err(|source| SimError::Recorder { t_s, source });
+    let rec = |r: std::io::Result<()>, t_s: f64| r.map_err(|source| SimError::Recorder { t_s, source });
 
     let mut outcome = match reference.begin_step(model, 0, &x.q, &x.qd) {
         Ok(()) => None,
-        Err(e) => Some(Outcome::ReferenceFailed {
-            message: e.to_string(),
-        }),
+        Err(e) => Some(Outcome::ReferenceFailed { message: e.to_string() }),
     };
 
     let mut k = 0u64;
@@ -202,9 +182,7 @@ pub fn simulate(
         let r = match reference.sample(t_step) {
             Ok(r) => r,
             Err(e) => {
-                outcome = Some(Outcome::ReferenceFailed {
-                    message: e.to_string(),
-                });
+                outcome = Some(Outcome::ReferenceFailed { message: e.to_string() });
                 break;
             }
         };
@@ -214,9 +192,7 @@ pub fn simulate(
             peak[i] = f64::max(peak[i], cmd[i].abs());
             saturated_samples[i] += saturated[i] as usize;
         }
-        if tau.iter().any(|v| !v.is_finite())
-            || x.q.iter().chain(x.qd.iter()).any(|v| !v.is_finite())
-        {
+        if tau.iter().any(|v| !v.is_finite()) || x.q.iter().chain(x.qd.iter()).any(|v| !v.is_finite()) {
             outcome = Some(Outcome::Diverged);
             break;
         }
@@ -272,12 +248,8 @@ pub fn simulate(
                     x = next;
                     t_step += h;
                 }
-                Ok(Advance::Impact {
-                    minus,
-                    plus,
-                    info,
-                    frac,
-                }) => {
+                Ok(Advance::Impact(imp)) => {
+                    let ImpactStep { minus, plus, info, frac } = *imp;
                     let validity = info.validity(options.friction_coefficient);
                     let event = ImpactEvent {
                         t_s: t + frac * h,
@@ -308,21 +280,12 @@ pub fn simulate(
                     {
                         Ok(r) => r,
                         Err(e) => {
-                            outcome = Some(Outcome::ReferenceFailed {
-                                message: e.to_string(),
-                            });
+                            outcome = Some(Outcome::ReferenceFailed { message: e.to_string() });
                             break;
                         }
                     };
                     // Sample the controller at the touchdown (see the module docs).
-                    let cmd = controller.update(
-                        event.t_s,
-                        &Measurement {
-                            q: plus.q,
-                            qd: plus.qd,
-                        },
-                        &r,
-                    );
+                    let cmd = controller.update(event.t_s, &Measurement { q: plus.q, qd: plus.qd }, &r);
                     tau = saturate(&cmd, &limits, options.saturate_torques).0;
                     // Finish the substep from the relabelled state.
                     let rest = (1.0 - frac) * h;
@@ -366,11 +329,7 @@ pub fn simulate(
 }
 
 /// Clips a command at the torque limits (when `clip`); reports which joints exceeded them.
-fn saturate(
-    cmd: &Vector6<f64>,
-    limits: &[Option<f64>; 6],
-    clip: bool,
-) -> (Vector6<f64>, [bool; 6]) {
+fn saturate(cmd: &Vector6<f64>, limits: &[Option<f64>; 6], clip: bool) -> (Vector6<f64>, [bool; 6]) {
     let mut tau = *cmd;
     let mut hit = [false; 6];
     for i in 0..6 {
@@ -387,20 +346,12 @@ fn saturate(
 }
 
 /// One contact failure of the stance foot, if any.
-fn contact_outcome(
-    grf: Vector2<f64>,
-    cop: Option<f64>,
-    sole: (f64, f64),
-    mu: f64,
-) -> Option<Outcome> {
-    if !(grf.y > 0.0) {
+fn contact_outcome(grf: Vector2<f64>, cop: Option<f64>, sole: (f64, f64), mu: f64) -> Option<Outcome> {
+    if grf.y.is_nan() || grf.y <= 0.0 {
         return Some(Outcome::FootLifted { normal_n: grf.y });
     }
     if grf.x.abs() > mu * grf.y {
-        return Some(Outcome::Slipped {
-            tangential_n: grf.x,
-            normal_n: grf.y,
-        });
+        return Some(Outcome::Slipped { tangential_n: grf.x, normal_n: grf.y });
     }
     match cop {
         Some(c) if c < sole.0 || c > sole.1 => Some(Outcome::FootTipped { cop_m: c }),
@@ -410,28 +361,12 @@ fn contact_outcome(
 
 /// A fall: COM too low, or a joint below the ground plane (the sole level).
 /// Pinned runs have no ground and cannot fall.
-fn fallen(
-    model: &Model,
-    q: &Vector6<f64>,
-    com: Vector2<f64>,
-    o: &SimOptions,
-    ground_z: f64,
-) -> Option<String> {
+fn fallen(model: &Model, q: &Vector6<f64>, com: Vector2<f64>, o: &SimOptions, ground_z: f64) -> Option<String> {
     if o.ground {
         if com.y < o.min_com_height_m {
-            return Some(format!(
-                "COM height {:.4} m below {:.4} m",
-                com.y, o.min_com_height_m
-            ));
+            return Some(format!("COM height {:.4} m below {:.4} m", com.y, o.min_com_height_m));
         }
-        const NAMES: [&str; 6] = [
-            "stance ankle",
-            "stance knee",
-            "hip",
-            "waist",
-            "swing knee",
-            "swing ankle",
-        ];
+        const NAMES: [&str; 6] = ["stance ankle", "stance knee", "hip", "waist", "swing knee", "swing ankle"];
         let joints = model.joint_positions(q);
         for (p, name) in joints.iter().zip(NAMES) {
             if p.y < ground_z - 1e-9 {
@@ -440,10 +375,7 @@ fn fallen(
         }
         // The swing ankle may touch the surface only by landing in front (an impact).
         if joints[5].y < -SWING_PENETRATION_M {
-            return Some(format!(
-                "swing ankle {:.2e} m below the ground at x = {:.4} m",
-                -joints[5].y, joints[5].x
-            ));
+            return Some(format!("swing ankle {:.2e} m below the ground at x = {:.4} m", -joints[5].y, joints[5].x));
         }
     }
     None
@@ -454,21 +386,17 @@ pub const SWING_PENETRATION_M: f64 = 1e-6;
 
 enum Advance {
     Free(Plant),
-    Impact {
-        minus: Plant,
-        plus: Plant,
-        info: icub_dynamics::ImpactInfo,
-        frac: f64,
-    },
+    Impact(Box<ImpactStep>),
 }
 
-fn integrate(
-    model: &Model,
-    integrator: Integrator,
-    x: &Plant,
-    tau: &Vector6<f64>,
-    h: f64,
-) -> Option<Plant> {
+struct ImpactStep {
+    minus: Plant,
+    plus: Plant,
+    info: icub_dynamics::ImpactInfo,
+    frac: f64,
+}
+
+fn integrate(model: &Model, integrator: Integrator, x: &Plant, tau: &Vector6<f64>, h: f64) -> Option<Plant> {
     let f = |q: &Vector6<f64>, qd: &Vector6<f64>| model.forward_dynamics(q, qd, tau);
     let r = match integrator {
         Integrator::Rk4 => rk4_step(&x.q, &x.qd, h, f),
@@ -481,13 +409,7 @@ fn integrate(
 }
 
 /// Integrates one substep, stopping at the switching surface if it is crossed.
-fn advance(
-    model: &Model,
-    o: &SimOptions,
-    x0: &Plant,
-    tau: &Vector6<f64>,
-    h: f64,
-) -> Result<Advance, Stop> {
+fn advance(model: &Model, o: &SimOptions, x0: &Plant, tau: &Vector6<f64>, h: f64) -> Result<Advance, Stop> {
     let x1 = integrate(model, o.integrator, x0, tau, h).ok_or(Stop::Diverged)?;
     if !o.ground {
         return Ok(Advance::Free(x1));
@@ -503,18 +425,8 @@ fn advance(
         Guard::Touchdown => {
             let frac = locate_touchdown(model, o, x0, tau, h, p0.y, p1.y)?;
             let minus = integrate(model, o.integrator, x0, tau, frac * h).ok_or(Stop::Diverged)?;
-            let (q_plus, qd_plus, info) = model
-                .impact(&minus.q, &minus.qd)
-                .map_err(|_| Stop::Diverged)?;
-            Ok(Advance::Impact {
-                minus,
-                plus: Plant {
-                    q: q_plus,
-                    qd: qd_plus,
-                },
-                info,
-                frac,
-            })
+            let (q_plus, qd_plus, info) = model.impact(&minus.q, &minus.qd).map_err(|_| Stop::Diverged)?;
+            Ok(Advance::Impact(Box::new(ImpactStep { minus, plus: Plant { q: q_plus, qd: qd_plus }, info, frac })))
         }
     }
 }
@@ -538,11 +450,7 @@ pub const SURFACE_EPS_M: f64 = 1e-12;
 /// A touch that ends exactly on the surface counts; a graze that starts on it does not.
 pub fn guard(start: Vector2<f64>, end: Vector2<f64>) -> Guard {
     if start.y > SURFACE_EPS_M && end.y <= 0.0 {
-        if end.x > 0.0 {
-            Guard::Touchdown
-        } else {
-            Guard::BehindStance
-        }
+        if end.x > 0.0 { Guard::Touchdown } else { Guard::BehindStance }
     } else {
         Guard::Clear
     }
@@ -571,11 +479,7 @@ fn locate_touchdown(
             break;
         }
         let c = (a * zb - b * za) / (zb - za);
-        let c = if c.is_finite() && c > a && c < b {
-            c
-        } else {
-            0.5 * (a + b)
-        };
+        let c = if c.is_finite() && c > a && c < b { c } else { 0.5 * (a + b) };
         let xc = integrate(model, o.integrator, x0, tau, c * h).ok_or(Stop::Diverged)?;
         let zc = model.swing_ankle(&xc.q).y;
         if zc > 0.0 {
@@ -608,74 +512,24 @@ mod tests {
     #[test]
     fn switching_surface_cases() {
         let v = Vector2::new;
-        assert_eq!(
-            guard(v(0.05, 0.01), v(0.06, 0.005)),
-            Guard::Clear,
-            "above the ground"
-        );
-        assert_eq!(
-            guard(v(0.05, 0.001), v(0.06, -0.001)),
-            Guard::Touchdown,
-            "crossing in front"
-        );
-        assert_eq!(
-            guard(v(0.05, 0.001), v(0.06, 0.0)),
-            Guard::Touchdown,
-            "ending exactly on the ground"
-        );
-        assert_eq!(
-            guard(v(-0.02, 0.001), v(-0.01, -0.001)),
-            Guard::BehindStance,
-            "behind the stance foot"
-        );
-        assert_eq!(
-            guard(v(0.0, 0.001), v(0.0, -0.001)),
-            Guard::BehindStance,
-            "under the stance ankle"
-        );
-        assert_eq!(
-            guard(v(0.05, 0.0), v(0.06, 0.001)),
-            Guard::Clear,
-            "lifting off the surface"
-        );
-        assert_eq!(
-            guard(v(0.05, 0.0), v(0.06, 0.0)),
-            Guard::Clear,
-            "grazing along the surface"
-        );
-        assert_eq!(
-            guard(v(0.05, -0.001), v(0.06, -0.002)),
-            Guard::Clear,
-            "already below: no new crossing"
-        );
-        assert_eq!(
-            guard(v(-0.08, 1e-15), v(-0.08, -1e-10)),
-            Guard::Clear,
-            "on the surface after an impact"
-        );
+        assert_eq!(guard(v(0.05, 0.01), v(0.06, 0.005)), Guard::Clear, "above the ground");
+        assert_eq!(guard(v(0.05, 0.001), v(0.06, -0.001)), Guard::Touchdown, "crossing in front");
+        assert_eq!(guard(v(0.05, 0.001), v(0.06, 0.0)), Guard::Touchdown, "ending exactly on the ground");
+        assert_eq!(guard(v(-0.02, 0.001), v(-0.01, -0.001)), Guard::BehindStance, "behind the stance foot");
+        assert_eq!(guard(v(0.0, 0.001), v(0.0, -0.001)), Guard::BehindStance, "under the stance ankle");
+        assert_eq!(guard(v(0.05, 0.0), v(0.06, 0.001)), Guard::Clear, "lifting off the surface");
+        assert_eq!(guard(v(0.05, 0.0), v(0.06, 0.0)), Guard::Clear, "grazing along the surface");
+        assert_eq!(guard(v(0.05, -0.001), v(0.06, -0.002)), Guard::Clear, "already below: no new crossing");
+        assert_eq!(guard(v(-0.08, 1e-15), v(-0.08, -1e-10)), Guard::Clear, "on the surface after an impact");
     }
 
     #[test]
     fn options_are_validated_by_name() {
-        let o = SimOptions {
-            dt_control_s: 0.0,
-            ..SimOptions::default()
-        };
-        assert!(
-            o.validate()
-                .unwrap_err()
-                .to_string()
-                .contains("dt_control_s")
-        );
-        let o = SimOptions {
-            duration_s: 1e12,
-            ..SimOptions::default()
-        };
+        let o = SimOptions { dt_control_s: 0.0, ..SimOptions::default() };
+        assert!(o.validate().unwrap_err().to_string().contains("dt_control_s"));
+        let o = SimOptions { duration_s: 1e12, ..SimOptions::default() };
         assert!(o.validate().unwrap_err().to_string().contains("duration_s"));
-        let o = SimOptions {
-            substeps: 0,
-            ..SimOptions::default()
-        };
+        let o = SimOptions { substeps: 0, ..SimOptions::default() };
         assert!(o.validate().unwrap_err().to_string().contains("substeps"));
     }
 }

@@ -9,24 +9,9 @@ pub fn model_summary(model: &Model) -> String {
     let p = model.params();
     let mut s = String::new();
     let _ = writeln!(s, "model: {}", p.name);
-    let _ = writeln!(
-        s,
-        "total mass: {:.4} kg (six links + stance foot)",
-        model.total_mass_kg()
-    );
-    let _ = writeln!(
-        s,
-        "\n{:<16} {:>9} {:>9} {:>9} {:>10}",
-        "link", "mass kg", "length m", "com m", "I kg m^2"
-    );
-    let names = [
-        "stance shank",
-        "stance thigh",
-        "pelvis",
-        "trunk",
-        "swing thigh",
-        "swing shank+foot",
-    ];
+    let _ = writeln!(s, "total mass: {:.4} kg (six links + stance foot)", model.total_mass_kg());
+    let _ = writeln!(s, "\n{:<16} {:>9} {:>9} {:>9} {:>10}", "link", "mass kg", "length m", "com m", "I kg m^2");
+    let names = ["stance shank", "stance thigh", "pelvis", "trunk", "swing thigh", "swing shank+foot"];
     for (name, l) in names.iter().zip(model.links()) {
         let _ = writeln!(
             s,
@@ -38,26 +23,14 @@ pub fn model_summary(model: &Model) -> String {
     let com = model.com(&q0);
     let _ = writeln!(s, "\nCOM at q = 0: x = {:.5} m, z = {:.5} m", com.x, com.y);
     let leg = model.swing_ankle(&q0);
-    let _ = writeln!(
-        s,
-        "swing ankle at q = 0: x = {:.5} m, z = {:.5} m",
-        leg.x, leg.y
-    );
+    let _ = writeln!(s, "swing ankle at q = 0: x = {:.5} m, z = {:.5} m", leg.x, leg.y);
     let row6 = model.cog_row(false);
     let row7 = model.cog_row(true);
     let report = [0.4484, 0.4, -0.0639, 0.0092, 0.1707, 0.0797];
     let _ = writeln!(s, "\nlinear COG row at q = 0 (COG_x ~ c . theta, m/rad):");
-    let _ = writeln!(
-        s,
-        "{:<14} {:>10} {:>14} {:>14}",
-        "joint", "six links", "+ stance foot", "report eq.240"
-    );
+    let _ = writeln!(s, "{:<14} {:>10} {:>14} {:>14}", "joint", "six links", "+ stance foot", "report eq.240");
     for i in 0..6 {
-        let _ = writeln!(
-            s,
-            "{:<14} {:>10.6} {:>14.6} {:>14.4}",
-            JOINT_NAMES[i], row6[i], row7[i], report[i]
-        );
+        let _ = writeln!(s, "{:<14} {:>10.6} {:>14.6} {:>14.4}", JOINT_NAMES[i], row6[i], row7[i], report[i]);
     }
     let _ = writeln!(
         s,

@@ -12,25 +12,13 @@ fn walk(opts: SimOptions) -> (Summary, MemoryRecorder) {
     let q0 = gait.initial_pose().unwrap();
     let mut ctl = JointPd::computed_torque(model.clone(), 30.0, 1.0);
     let mut rec = MemoryRecorder::default();
-    let s = simulate(
-        &model,
-        &opts,
-        &mut gait,
-        &mut ctl,
-        q0,
-        Vector6::zeros(),
-        &mut rec,
-    )
-    .unwrap();
+    let s = simulate(&model, &opts, &mut gait, &mut ctl, q0, Vector6::zeros(), &mut rec).unwrap();
     (s, rec)
 }
 
 #[test]
 fn walks_ten_steps_with_valid_impacts() {
-    let (s, rec) = walk(SimOptions {
-        duration_s: 9.0,
-        ..SimOptions::default()
-    });
+    let (s, rec) = walk(SimOptions { duration_s: 9.0, ..SimOptions::default() });
     assert_eq!(s.outcome, Outcome::Completed, "{}", s.outcome);
     assert!(s.steps >= 10, "only {} steps", s.steps);
     assert_eq!(s.impacts.len(), s.steps);
@@ -39,11 +27,7 @@ fn walks_ten_steps_with_valid_impacts() {
     for (i, e) in s.impacts.iter().enumerate() {
         assert_eq!(e.step, i);
         assert_eq!(e.validity, ImpactValidity::Valid);
-        assert!(
-            (e.step_length_m - 0.08).abs() < 2e-3,
-            "step {i}: length {}",
-            e.step_length_m
-        );
+        assert!((e.step_length_m - 0.08).abs() < 2e-3, "step {i}: length {}", e.step_length_m);
         assert!(e.kinetic_after_j <= e.kinetic_before_j);
         walked += e.step_length_m;
     }
@@ -69,11 +53,7 @@ fn walks_ten_steps_with_valid_impacts() {
         last.com_world_m.x - first.com_world_m.x
     );
     for i in 0..6 {
-        assert!(
-            s.rms_error_rad[i] < 1e-3,
-            "joint {i} RMS error {}",
-            s.rms_error_rad[i]
-        );
+        assert!(s.rms_error_rad[i] < 1e-3, "joint {i} RMS error {}", s.rms_error_rad[i]);
     }
     // This slow gait stays inside the iCub's torque limits.
     assert_eq!(s.saturated_samples, [0; 6], "peaks {}", s.peak_torque_nm);
@@ -93,25 +73,15 @@ fn semi_implicit_euler_with_substeps_also_walks() {
 
 #[test]
 fn max_steps_stops_the_walk() {
-    let (s, _) = walk(SimOptions {
-        duration_s: 20.0,
-        max_steps: 3,
-        ..SimOptions::default()
-    });
+    let (s, _) = walk(SimOptions { duration_s: 20.0, max_steps: 3, ..SimOptions::default() });
     assert_eq!((s.outcome.clone(), s.steps), (Outcome::Completed, 3));
     assert!(s.duration_s < 3.0);
 }
 
 #[test]
 fn same_run_twice_is_identical() {
-    let (a, ra) = walk(SimOptions {
-        duration_s: 2.0,
-        ..SimOptions::default()
-    });
-    let (b, rb) = walk(SimOptions {
-        duration_s: 2.0,
-        ..SimOptions::default()
-    });
+    let (a, ra) = walk(SimOptions { duration_s: 2.0, ..SimOptions::default() });
+    let (b, rb) = walk(SimOptions { duration_s: 2.0, ..SimOptions::default() });
     assert_eq!(a, b);
     assert_eq!(ra.samples, rb.samples);
 }
@@ -122,12 +92,7 @@ fn same_run_twice_is_identical() {
 fn unactuated_robot_falls_cleanly() {
     struct Limp;
     impl icub_sim::Controller for Limp {
-        fn update(
-            &mut self,
-            _: f64,
-            _: &icub_sim::Measurement,
-            _: &icub_sim::RefSample,
-        ) -> Vector6<f64> {
+        fn update(&mut self, _: f64, _: &icub_sim::Measurement, _: &icub_sim::RefSample) -> Vector6<f64> {
             Vector6::zeros()
         }
     }
@@ -135,26 +100,10 @@ fn unactuated_robot_falls_cleanly() {
     let mut gait = StepGait::new(&model, StepParams::default()).unwrap();
     let q0 = gait.initial_pose().unwrap();
     let mut rec = MemoryRecorder::default();
-    let opts = SimOptions {
-        duration_s: 5.0,
-        ..SimOptions::default()
-    };
-    let s = simulate(
-        &model,
-        &opts,
-        &mut gait,
-        &mut Limp,
-        q0,
-        Vector6::zeros(),
-        &mut rec,
-    )
-    .unwrap();
+    let opts = SimOptions { duration_s: 5.0, ..SimOptions::default() };
+    let s = simulate(&model, &opts, &mut gait, &mut Limp, q0, Vector6::zeros(), &mut rec).unwrap();
     assert_ne!(s.outcome, Outcome::Completed);
-    assert!(
-        matches!(s.outcome, Outcome::FootTipped { .. } | Outcome::Fell { .. }),
-        "{}",
-        s.outcome
-    );
+    assert!(matches!(s.outcome, Outcome::FootTipped { .. } | Outcome::Fell { .. }), "{}", s.outcome);
     assert_eq!(rec.samples.len(), s.samples);
     assert!(s.duration_s < 5.0);
     assert_eq!(rec.summary.as_ref(), Some(&s));
@@ -174,35 +123,14 @@ fn pinned_regulation_converges() {
         Vector6::repeat(40.0),
         icub_sim::controller::Feedforward::InverseDynamics,
     );
-    let opts = SimOptions {
-        duration_s: 1.0,
-        ground: false,
-        saturate_torques: false,
-        ..SimOptions::default()
-    };
+    let opts = SimOptions { duration_s: 1.0, ground: false, saturate_torques: false, ..SimOptions::default() };
     let mut rec = MemoryRecorder::default();
-    let s = simulate(
-        &model,
-        &opts,
-        &mut reference,
-        &mut ctl,
-        Vector6::zeros(),
-        Vector6::zeros(),
-        &mut rec,
-    )
-    .unwrap();
+    let s = simulate(&model, &opts, &mut reference, &mut ctl, Vector6::zeros(), Vector6::zeros(), &mut rec).unwrap();
     assert_eq!(s.outcome, Outcome::Completed);
     assert_eq!(s.steps, 0);
     let last = rec.samples.last().unwrap();
-    assert!(
-        (last.q - target).amax() < 1e-6,
-        "final error {}",
-        (last.q - target).amax()
-    );
-    assert!(
-        s.saturated_samples.iter().any(|&n| n > 0),
-        "the limits were exceeded and reported"
-    );
+    assert!((last.q - target).amax() < 1e-6, "final error {}", (last.q - target).amax());
+    assert!(s.saturated_samples.iter().any(|&n| n > 0), "the limits were exceeded and reported");
     assert!(s.peak_torque_nm[0] > 37.0);
 }
 
@@ -211,30 +139,11 @@ fn bad_options_and_states_are_errors() {
     let model = Model::icub();
     let mut r = HoldPose(Vector6::zeros());
     let mut c = JointPd::computed_torque(model.clone(), 10.0, 1.0);
-    let bad = SimOptions {
-        friction_coefficient: -1.0,
-        ..SimOptions::default()
-    };
-    let e = simulate(
-        &model,
-        &bad,
-        &mut r,
-        &mut c,
-        Vector6::zeros(),
-        Vector6::zeros(),
-        &mut icub_sim::NullRecorder,
-    );
+    let bad = SimOptions { friction_coefficient: -1.0, ..SimOptions::default() };
+    let e = simulate(&model, &bad, &mut r, &mut c, Vector6::zeros(), Vector6::zeros(), &mut icub_sim::NullRecorder);
     assert!(e.unwrap_err().to_string().contains("friction_coefficient"));
     let mut q = Vector6::zeros();
     q[3] = f64::NAN;
-    let e = simulate(
-        &model,
-        &SimOptions::default(),
-        &mut r,
-        &mut c,
-        q,
-        Vector6::zeros(),
-        &mut icub_sim::NullRecorder,
-    );
+    let e = simulate(&model, &SimOptions::default(), &mut r, &mut c, q, Vector6::zeros(), &mut icub_sim::NullRecorder);
     assert!(e.unwrap_err().to_string().contains("q0"));
 }

@@ -67,51 +67,22 @@ impl StepParams {
     pub fn validate(&self, model: &Model) -> Result<(), GaitError> {
         let leg = model.params().shank.length_m + model.params().thigh.length_m;
         let checks: [(&'static str, f64, bool, &'static str); 7] = [
-            (
-                "step_length_m",
-                self.step_length_m,
-                self.step_length_m > 0.0,
-                "> 0",
-            ),
-            (
-                "step_height_m",
-                self.step_height_m,
-                self.step_height_m >= 0.0,
-                ">= 0",
-            ),
-            (
-                "step_duration_s",
-                self.step_duration_s,
-                self.step_duration_s > 0.0,
-                "> 0",
-            ),
+            ("step_length_m", self.step_length_m, self.step_length_m > 0.0, "> 0"),
+            ("step_height_m", self.step_height_m, self.step_height_m >= 0.0, ">= 0"),
+            ("step_duration_s", self.step_duration_s, self.step_duration_s > 0.0, "> 0"),
             (
                 "hip_height_m",
                 self.hip_height_m,
                 self.hip_height_m > 0.0 && self.hip_height_m < leg,
                 "0 < h < leg length",
             ),
-            (
-                "landing_speed_m_s",
-                self.landing_speed_m_s,
-                self.landing_speed_m_s >= 0.0,
-                ">= 0",
-            ),
-            (
-                "lift_speed_m_s",
-                self.lift_speed_m_s,
-                self.lift_speed_m_s >= 0.0,
-                ">= 0",
-            ),
+            ("landing_speed_m_s", self.landing_speed_m_s, self.landing_speed_m_s >= 0.0, ">= 0"),
+            ("lift_speed_m_s", self.lift_speed_m_s, self.lift_speed_m_s >= 0.0, ">= 0"),
             ("blend_s", self.blend_s, self.blend_s >= 0.0, ">= 0"),
         ];
         for (field, value, ok, expected) in checks {
             if !value.is_finite() || !ok {
-                return Err(GaitError::InvalidParameter {
-                    field,
-                    value,
-                    expected,
-                });
+                return Err(GaitError::InvalidParameter { field, value, expected });
             }
         }
         Ok(())
@@ -179,19 +150,12 @@ impl StepGait {
     /// the origin, swing ankle one step behind on the ground, hip midway at `H`.
     pub fn initial_pose(&self) -> Result<Vector6<f64>, GaitError> {
         let l = self.p.step_length_m;
-        self.joint_angles(
-            Vector2::new(-l / 2.0, self.p.hip_height_m),
-            Vector2::new(-l, 0.0),
-        )
+        self.joint_angles(Vector2::new(-l / 2.0, self.p.hip_height_m), Vector2::new(-l, 0.0))
     }
 
     /// Joint angles for a hip and swing-ankle position in the stance-ankle frame,
     /// pelvis and trunk upright, knees flexed (negative). Fails when out of reach.
-    pub fn joint_angles(
-        &self,
-        hip: Vector2<f64>,
-        swing_ankle: Vector2<f64>,
-    ) -> Result<Vector6<f64>, GaitError> {
+    pub fn joint_angles(&self, hip: Vector2<f64>, swing_ankle: Vector2<f64>) -> Result<Vector6<f64>, GaitError> {
         let (l1, l2) = (self.l_shank, self.l_thigh);
         // Stance leg ankle -> hip: hip = l1 e(a1) + l2 e(a1 + θ2).
         // θ2 = a2 − a1 < 0 puts the knee in front of the ankle-hip line.
@@ -220,11 +184,7 @@ impl StepGait {
         } else {
             -v_t * (s - 1.0)
         };
-        let x = if s < 1.0 {
-            self.foot_x.eval(s)
-        } else {
-            self.foot_x.p1
-        };
+        let x = if s < 1.0 { self.foot_x.eval(s) } else { self.foot_x.p1 };
         (hip, Vector2::new(x, z))
     }
 }
@@ -232,30 +192,16 @@ impl StepGait {
 /// The angle in (−π, π] equal to `a` modulo 2π.
 fn wrap_pi(a: f64) -> f64 {
     let w = a.rem_euclid(2.0 * std::f64::consts::PI);
-    if w > std::f64::consts::PI {
-        w - 2.0 * std::f64::consts::PI
-    } else {
-        w
-    }
+    if w > std::f64::consts::PI { w - 2.0 * std::f64::consts::PI } else { w }
 }
 
 /// Two-link inverse kinematics from a joint at the origin: with
 /// `target = l1 e(φ1) + l2 e(φ2)`, returns the relative angle `φ2 − φ1`, of
 /// the sign `bend` (±1) chooses, and the absolute angle `φ1` of the first link.
-fn two_link(
-    target: Vector2<f64>,
-    l1: f64,
-    l2: f64,
-    bend: f64,
-    what: &'static str,
-) -> Result<(f64, f64), GaitError> {
+fn two_link(target: Vector2<f64>, l1: f64, l2: f64, bend: f64, what: &'static str) -> Result<(f64, f64), GaitError> {
     let d = target.norm();
     if d > l1 + l2 || d < (l1 - l2).abs() || !d.is_finite() {
-        return Err(GaitError::Unreachable {
-            what,
-            distance_m: d,
-            reach_m: l1 + l2,
-        });
+        return Err(GaitError::Unreachable { what, distance_m: d, reach_m: l1 + l2 });
     }
     let c = ((d * d - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
     let rel = bend * c.acos();
@@ -266,13 +212,7 @@ fn two_link(
 }
 
 impl StepGait {
-    fn plan(
-        &mut self,
-        model: &Model,
-        _step: usize,
-        q: &Vector6<f64>,
-        qd: &Vector6<f64>,
-    ) -> Result<(), GaitError> {
+    fn plan(&mut self, model: &Model, _step: usize, q: &Vector6<f64>, qd: &Vector6<f64>) -> Result<(), GaitError> {
         let p = self.p;
         let t = p.step_duration_s;
         let joints = model.joint_positions(q);
@@ -280,27 +220,11 @@ impl StepGait {
         let foot = joints[5];
         // Hip velocity from the stance-thigh distal point Jacobian.
         let tree = model.tree();
-        let hip_v =
-            tree.distal_jacobian(&tree.trig(q), icub_dynamics::model::link::STANCE_THIGH) * qd;
+        let hip_v = tree.distal_jacobian(&tree.trig(q), icub_dynamics::model::link::STANCE_THIGH) * qd;
         let v = p.step_length_m / t;
-        self.hip_x = Hermite {
-            p0: hip.x,
-            p1: p.step_length_m / 2.0,
-            m0: hip_v.x * t,
-            m1: v * t,
-        };
-        self.hip_z = Hermite {
-            p0: hip.y,
-            p1: p.hip_height_m,
-            m0: hip_v.y * t,
-            m1: 0.0,
-        };
-        self.foot_x = Hermite {
-            p0: foot.x,
-            p1: p.step_length_m,
-            m0: 0.0,
-            m1: 0.0,
-        };
+        self.hip_x = Hermite { p0: hip.x, p1: p.step_length_m / 2.0, m0: hip_v.x * t, m1: v * t };
+        self.hip_z = Hermite { p0: hip.y, p1: p.hip_height_m, m0: hip_v.y * t, m1: 0.0 };
+        self.foot_x = Hermite { p0: foot.x, p1: p.step_length_m, m0: 0.0, m1: 0.0 };
         self.foot_z0 = foot.y;
         // The impact leaves rates the planned path does not have (pelvis and trunk
         // spin, the rear foot barely lifts): start the reference on the actual
@@ -339,22 +263,12 @@ impl StepGait {
         let q = at(t_step_s)?;
         let qp = at(t_step_s + dt)?;
         let qm = at(t_step_s - dt)?;
-        Ok(RefSample {
-            q,
-            qd: (qp - qm) / (2.0 * dt),
-            qdd: (qp - 2.0 * q + qm) / (dt * dt),
-        })
+        Ok(RefSample { q, qd: (qp - qm) / (2.0 * dt), qdd: (qp - 2.0 * q + qm) / (dt * dt) })
     }
 }
 
 impl Reference for StepGait {
-    fn begin_step(
-        &mut self,
-        model: &Model,
-        step: usize,
-        q: &Vector6<f64>,
-        qd: &Vector6<f64>,
-    ) -> Result<(), GaitError> {
+    fn begin_step(&mut self, model: &Model, step: usize, q: &Vector6<f64>, qd: &Vector6<f64>) -> Result<(), GaitError> {
         self.plan(model, step, q, qd)
     }
 
@@ -382,19 +296,10 @@ mod tests {
             assert!((j[5] - foot).amax() < 1e-12, "foot {} vs {foot}", j[5]);
             assert!(q[1] < 0.0 && q[5] < 0.0, "knees flex negative: {q}");
             let a = model.absolute_angles(&q);
-            assert!(
-                a[2].abs() < 1e-12 && a[3].abs() < 1e-12,
-                "pelvis and trunk upright"
-            );
+            assert!(a[2].abs() < 1e-12 && a[3].abs() < 1e-12, "pelvis and trunk upright");
         }
         let far = g.joint_angles(Vector2::new(0.0, 0.5), Vector2::new(0.0, 0.0));
-        assert!(matches!(
-            far,
-            Err(GaitError::Unreachable {
-                what: "stance hip",
-                ..
-            })
-        ));
+        assert!(matches!(far, Err(GaitError::Unreachable { what: "stance hip", .. })));
     }
 
     #[test]
@@ -407,18 +312,12 @@ mod tests {
         let r0 = g.sample(0.0).unwrap();
         assert!((r0.q - q0).amax() < 1e-9, "starts where the robot is");
         let end = model.swing_ankle(&g.sample(t).unwrap().q);
-        assert!(
-            (end - Vector2::new(g.p.step_length_m, 0.0)).amax() < 1e-9,
-            "lands at (L, 0): {end}"
-        );
+        assert!((end - Vector2::new(g.p.step_length_m, 0.0)).amax() < 1e-9, "lands at (L, 0): {end}");
         let r = g.sample(t).unwrap();
         let vz = (model.swing_ankle_jacobian(&r.q) * r.qd).y;
         // The path is C1 at s = 1 (the descent continues straight), so the central
         // difference there is off by about δ z''/2 ~ 3e-5 m/s.
-        assert!(
-            (vz + g.p.landing_speed_m_s).abs() < 1e-4,
-            "landing speed {vz}"
-        );
+        assert!((vz + g.p.landing_speed_m_s).abs() < 1e-4, "landing speed {vz}");
         let mid = model.swing_ankle(&g.sample(t / 2.0).unwrap().q);
         assert!(mid.y > 0.5 * g.p.step_height_m, "clears the ground: {mid}");
     }
@@ -426,10 +325,7 @@ mod tests {
     #[test]
     fn invalid_parameters_are_named() {
         let model = Model::icub();
-        let p = StepParams {
-            hip_height_m: 0.5,
-            ..StepParams::default()
-        };
+        let p = StepParams { hip_height_m: 0.5, ..StepParams::default() };
         let e = StepGait::new(&model, p).unwrap_err().to_string();
         assert!(e.contains("hip_height_m"), "{e}");
     }
