@@ -45,32 +45,21 @@ fn float_str(v: f64) -> String {
 static NP_ASARRAY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 
 /// Converts `obj` to a float64 ndarray of shape `expected`, or explains why not.
-fn to_f64_array<'py>(
-    obj: &Bound<'py, PyAny>,
-    name: &str,
-    expected: &[usize],
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+fn to_f64_array<'py>(obj: &Bound<'py, PyAny>, name: &str, expected: &[usize]) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let py = obj.py();
     let want = shape_str(expected);
     if obj.is_none() {
-        return Err(bad_array(format!(
-            "{name}: expected an array of shape {want}, got None"
-        )));
+        return Err(bad_array(format!("{name}: expected an array of shape {want}, got None")));
     }
     if obj.is_instance_of::<PyString>() {
-        return Err(bad_array(format!(
-            "{name}: expected an array of shape {want}, got a string"
-        )));
+        return Err(bad_array(format!("{name}: expected an array of shape {want}, got a string")));
     }
     let asarray = NP_ASARRAY.import(py, "numpy", "asarray")?;
     // numpy's TypeError/ValueError (ragged lists, failing __array__) become our
     // ValueError naming the argument; anything else (KeyboardInterrupt, MemoryError) passes.
     let arr = asarray.call1((obj,)).map_err(|e| {
         if e.is_instance_of::<PyTypeError>(py) || e.is_instance_of::<PyValueError>(py) {
-            let err = bad_array(format!(
-                "{name}: cannot convert to an array of shape {want}: {}",
-                e.value(py)
-            ));
+            let err = bad_array(format!("{name}: cannot convert to an array of shape {want}: {}", e.value(py)));
             err.set_cause(py, Some(e));
             err
         } else {
@@ -83,11 +72,7 @@ fn to_f64_array<'py>(
     let dtype = arr.dtype();
     let kind = dtype.kind();
     if !matches!(kind, b'f' | b'i' | b'u') {
-        let type_name = obj
-            .get_type()
-            .name()
-            .map(|n| n.to_string())
-            .unwrap_or_else(|_| "?".into());
+        let type_name = obj.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "?".into());
         return Err(bad_array(if arr.ndim() == 0 {
             format!("{name}: expected an array of shape {want}, got {type_name}")
         } else {
@@ -99,29 +84,21 @@ fn to_f64_array<'py>(
         }));
     }
     if arr.shape() != expected {
-        return Err(bad_array(format!(
-            "{name}: expected shape {want}, got {}",
-            shape_str(arr.shape())
-        )));
+        return Err(bad_array(format!("{name}: expected shape {want}, got {}", shape_str(arr.shape()))));
     }
     let arr = if dtype.is_equiv_to(&numpy::dtype::<f64>(py)) {
         arr.into_any()
     } else {
         arr.call_method1("astype", (numpy::dtype::<f64>(py),))?
     };
-    arr.cast_into::<PyArrayDyn<f64>>()
-        .map_err(|_| bad_array(format!("{name}: could not be converted to float64")))
+    arr.cast_into::<PyArrayDyn<f64>>().map_err(|_| bad_array(format!("{name}: could not be converted to float64")))
 }
 
 /// Checks every entry is finite; the error names the first offending index.
 fn check_finite(name: &str, v: &[f64], index: impl Fn(usize) -> String) -> PyResult<()> {
     match v.iter().position(|x| !x.is_finite()) {
         None => Ok(()),
-        Some(i) => Err(bad_array(format!(
-            "{name}{} is not finite ({})",
-            index(i),
-            float_str(v[i])
-        ))),
+        Some(i) => Err(bad_array(format!("{name}{} is not finite ({})", index(i), float_str(v[i])))),
     }
 }
 
@@ -135,11 +112,7 @@ fn copy_1d(a: &Bound<'_, PyArray1<f64>>, out: &mut [f64]) {
         // `data + i * stride` bytes. It is read by value (no Rust reference is formed, so no
         // aliasing with any outstanding numpy-crate borrow) while this thread holds the GIL
         // (abi3 builds never run free-threaded), and unaligned reads are allowed.
-        *o = unsafe {
-            base.offset(i as isize * stride)
-                .cast::<f64>()
-                .read_unaligned()
-        };
+        *o = unsafe { base.offset(i as isize * stride).cast::<f64>().read_unaligned() };
     }
 }
 
@@ -186,16 +159,11 @@ pub fn vec6(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vector6<f64>> {
     let a = match obj.cast::<PyArray1<f64>>() {
         Ok(a) if a.len() == 6 => a,
         Ok(a) => {
-            return Err(bad_array(format!(
-                "{name}: expected shape (6,), got ({},)",
-                a.len()
-            )));
+            return Err(bad_array(format!("{name}: expected shape (6,), got ({},)", a.len())));
         }
         Err(_) => {
             converted = to_f64_array(obj, name, &[6])?;
-            converted
-                .cast::<PyArray1<f64>>()
-                .map_err(|_| bad_array(format!("{name}: expected shape (6,)")))?
+            converted.cast::<PyArray1<f64>>().map_err(|_| bad_array(format!("{name}: expected shape (6,)")))?
         }
     };
     copy_1d(a, out.as_mut_slice());
@@ -222,8 +190,7 @@ fn out_matrix<'py>(
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let arr = PyArray2::<f64>::zeros(py, [rows, cols], false);
     // SAFETY: the array was just created here and no other reference to it exists.
-    let data = unsafe { arr.as_slice_mut() }
-        .map_err(|e| PyRuntimeError::new_err(format!("new output array: {e}")))?;
+    let data = unsafe { arr.as_slice_mut() }.map_err(|e| PyRuntimeError::new_err(format!("new output array: {e}")))?;
     for i in 0..rows {
         for j in 0..cols {
             data[i * cols + j] = f(i, j);
@@ -238,9 +205,6 @@ pub fn out_mat6<'py>(py: Python<'py>, m: &Matrix6<f64>) -> PyResult<Bound<'py, P
 }
 
 /// Planar points as a new `(k, 2)` float64 array, one `[x, z]` row per point.
-pub fn out_points<'py>(
-    py: Python<'py>,
-    pts: &[Vector2<f64>],
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
+pub fn out_points<'py>(py: Python<'py>, pts: &[Vector2<f64>]) -> PyResult<Bound<'py, PyArray2<f64>>> {
     out_matrix(py, pts.len(), 2, |i, j| pts[i][j])
 }

@@ -47,9 +47,7 @@ pub fn dynamics_error(py: Python<'_>, e: &DynamicsError) -> PyErr {
     match e {
         DynamicsError::Params(p) => param_error(py, p),
         DynamicsError::NonFiniteInput { .. } => PyValueError::new_err(e.to_string()),
-        DynamicsError::MassMatrixNotSpd { .. } => {
-            raise(py, &DYNAMICS_ERROR, "DynamicsError", e.to_string())
-        }
+        DynamicsError::MassMatrixNotSpd { .. } => raise(py, &DYNAMICS_ERROR, "DynamicsError", e.to_string()),
     }
 }
 

@@ -48,9 +48,7 @@ struct Model {
 }
 
 fn build(py: Python<'_>, params: Params) -> PyResult<Model> {
-    RsModel::new(params)
-        .map(|inner| Model { inner })
-        .map_err(|e| errors::param_error(py, &e))
+    RsModel::new(params).map(|inner| Model { inner }).map_err(|e| errors::param_error(py, &e))
 }
 
 #[pymethods]
@@ -58,11 +56,7 @@ impl Model {
     #[new]
     #[pyo3(signature = (*, armature = false))]
     fn py_new(py: Python<'_>, armature: bool) -> PyResult<Self> {
-        let params = if armature {
-            Params::icub_with_armature()
-        } else {
-            Params::icub()
-        };
+        let params = if armature { Params::icub_with_armature() } else { Params::icub() };
         build(py, params)
     }
 
@@ -72,37 +66,21 @@ impl Model {
     /// unreadable file, an unknown extension, a parse error, an unknown key or an
     /// invalid value; the message names the file or the field (e.g. ``shank.mass_kg``).
     #[classmethod]
-    fn from_file(
-        _cls: &Bound<'_, pyo3::types::PyType>,
-        py: Python<'_>,
-        path: PathBuf,
-    ) -> PyResult<Self> {
-        let params = py
-            .detach(|| Params::from_file(&path))
-            .map_err(|e| errors::param_error(py, &e))?;
+    fn from_file(_cls: &Bound<'_, pyo3::types::PyType>, py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        let params = py.detach(|| Params::from_file(&path)).map_err(|e| errors::param_error(py, &e))?;
         build(py, params)
     }
 
     /// Builds a model from a parameter dict with the layout of ``Model.params``
     /// (the JSON file format). Validated like ``from_file``.
     #[classmethod]
-    fn from_params(
-        _cls: &Bound<'_, pyo3::types::PyType>,
-        py: Python<'_>,
-        params: &Bound<'_, PyAny>,
-    ) -> PyResult<Self> {
+    fn from_params(_cls: &Bound<'_, pyo3::types::PyType>, py: Python<'_>, params: &Bound<'_, PyAny>) -> PyResult<Self> {
         let dumps = JSON_DUMPS.import(py, "json", "dumps")?;
         let kwargs = PyDict::new(py);
         kwargs.set_item("allow_nan", false)?;
-        let text: String = dumps
-            .call((params,), Some(&kwargs))
-            .and_then(|s| s.extract())
-            .map_err(|e| {
-                errors::parameter_error_msg(
-                    py,
-                    format!("parameters are not JSON-serialisable: {}", e.value(py)),
-                )
-            })?;
+        let text: String = dumps.call((params,), Some(&kwargs)).and_then(|s| s.extract()).map_err(|e| {
+            errors::parameter_error_msg(py, format!("parameters are not JSON-serialisable: {}", e.value(py)))
+        })?;
         let params = Params::from_json_str(&text).map_err(|e| errors::param_error(py, &e))?;
         build(py, params)
     }
@@ -112,9 +90,7 @@ impl Model {
     /// Changing the dict does not change the model; pass it to ``Model.from_params``.
     #[getter]
     fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        JSON_LOADS
-            .import(py, "json", "loads")?
-            .call1((self.inner.params().to_json_string(),))
+        JSON_LOADS.import(py, "json", "loads")?.call1((self.inner.params().to_json_string(),))
     }
 
     /// The six lumped links of the dynamics, as a list of dicts in coordinate order.
@@ -129,14 +105,7 @@ impl Model {
     /// mass lumped into the swing shank (last link).
     #[getter]
     fn links<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
-        const NAMES: [&str; 6] = [
-            "stance_shank",
-            "stance_thigh",
-            "pelvis",
-            "trunk",
-            "swing_thigh",
-            "swing_shank",
-        ];
+        const NAMES: [&str; 6] = ["stance_shank", "stance_thigh", "pelvis", "trunk", "swing_thigh", "swing_shank"];
         let list = PyList::empty(py);
         for (name, l) in NAMES.iter().zip(self.inner.links().iter()) {
             let d = PyDict::new(py);
@@ -165,11 +134,7 @@ impl Model {
     /// definite, armature on the diagonal.
     ///
     /// ``q``: joint angles, shape (6,), rad.
-    fn mass_matrix<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = vec6(q, "q")?;
         out_mat6(py, &self.inner.mass_matrix(&q))
     }
@@ -192,11 +157,7 @@ impl Model {
     /// Gravity torques ``g(q) = dV/dq``, shape (6,), N m: the torques that hold pose ``q``.
     ///
     /// ``q``: joint angles, shape (6,), rad.
-    fn gravity<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn gravity<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = vec6(q, "q")?;
         Ok(out_vec6(py, &self.inner.gravity(&q)))
     }
@@ -204,11 +165,7 @@ impl Model {
     /// Joint friction ``F(qd)``, shape (6,), N m: viscous plus Coulomb (zero by default).
     ///
     /// ``qd``: joint velocities, shape (6,), rad/s.
-    fn friction<'py>(
-        &self,
-        py: Python<'py>,
-        qd: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn friction<'py>(&self, py: Python<'py>, qd: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let qd = vec6(qd, "qd")?;
         Ok(out_vec6(py, &self.inner.friction(&qd)))
     }
@@ -227,10 +184,7 @@ impl Model {
         let q = vec6(q, "q")?;
         let qd = vec6(qd, "qd")?;
         let tau = vec6(tau, "tau")?;
-        let qdd = self
-            .inner
-            .forward_dynamics(&q, &qd, &tau)
-            .map_err(|e| errors::dynamics_error(py, &e))?;
+        let qdd = self.inner.forward_dynamics(&q, &qd, &tau).map_err(|e| errors::dynamics_error(py, &e))?;
         Ok(out_vec6(py, &qdd))
     }
 
@@ -265,11 +219,7 @@ impl Model {
     ///
     /// The six links plus the stance foot, both feet as point masses at their ankles.
     /// ``q``: rad, shape (6,).
-    fn com<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn com<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = vec6(q, "q")?;
         Ok(out_vec2(py, &self.inner.com(&q)))
     }
@@ -277,11 +227,7 @@ impl Model {
     /// Swing-ankle position ``[x, z]``, shape (2,), m, in the stance-ankle frame.
     ///
     /// ``q``: rad, shape (6,).
-    fn swing_ankle<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn swing_ankle<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = vec6(q, "q")?;
         Ok(out_vec2(py, &self.inner.swing_ankle(&q)))
     }
@@ -290,11 +236,7 @@ impl Model {
     /// stance knee, hip, waist, swing knee, swing ankle.
     ///
     /// ``q``: rad, shape (6,).
-    fn joint_positions<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn joint_positions<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = vec6(q, "q")?;
         out_points(py, &self.inner.joint_positions(&q))
     }

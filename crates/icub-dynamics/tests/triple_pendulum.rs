@@ -60,11 +60,7 @@ fn rel_vec(a: &Vector3<f64>, b: &Vector3<f64>, scale: f64) -> f64 {
 
 /// Report eq. 142-144 with zero moments: generalised gravity forces in the report's angles (N m).
 fn gravity_forces_eq142_144(alpha: &Vector3<f64>) -> Vector3<f64> {
-    let coef = [
-        2.5 * M_ROD + M_TIP,
-        1.5 * M_ROD + M_TIP,
-        0.5 * M_ROD + M_TIP,
-    ];
+    let coef = [2.5 * M_ROD + M_TIP, 1.5 * M_ROD + M_TIP, 0.5 * M_ROD + M_TIP];
     Vector3::from_fn(|i, _| -G * L * coef[i] * alpha[i].sin())
 }
 
@@ -102,12 +98,9 @@ fn eq153_155_corrected(alpha: &Vector3<f64>, w: &Vector3<f64>, u: &Vector3<f64>)
     let (c12, c13, c23) = (c(0, 1), c(0, 2), c(1, 2));
     let (w1s, w2s, w3s) = (w[0] * w[0], w[1] * w[1], w[2] * w[2]);
     let inertial = Vector3::new(
-        ml2 * (7.0 / 3.0 * u[0] + 1.5 * u[1] * c12 + 0.5 * u[2] * c13)
-            + tl2 * (u[0] + u[1] * c12 + u[2] * c13),
-        ml2 * (1.5 * u[0] * c12 + 4.0 / 3.0 * u[1] + 0.5 * u[2] * c23)
-            + tl2 * (u[0] * c12 + u[1] + u[2] * c23),
-        ml2 * (0.5 * u[0] * c13 + 0.5 * u[1] * c23 + u[2] / 3.0)
-            + tl2 * (u[0] * c13 + u[1] * c23 + u[2]),
+        ml2 * (7.0 / 3.0 * u[0] + 1.5 * u[1] * c12 + 0.5 * u[2] * c13) + tl2 * (u[0] + u[1] * c12 + u[2] * c13),
+        ml2 * (1.5 * u[0] * c12 + 4.0 / 3.0 * u[1] + 0.5 * u[2] * c23) + tl2 * (u[0] * c12 + u[1] + u[2] * c23),
+        ml2 * (0.5 * u[0] * c13 + 0.5 * u[1] * c23 + u[2] / 3.0) + tl2 * (u[0] * c13 + u[1] * c23 + u[2]),
     );
     let velocity = Vector3::new(
         ml2 * (1.5 * w2s * s12 + 0.5 * w3s * s13) + tl2 * (w2s * s12 + w3s * s13),
@@ -119,11 +112,7 @@ fn eq153_155_corrected(alpha: &Vector3<f64>, w: &Vector3<f64>, u: &Vector3<f64>)
         g * l * (1.5 * m + tip) * alpha[1].sin(),
         g * l * (0.5 * m + tip) * alpha[2].sin(),
     );
-    Eq153To155 {
-        inertial,
-        velocity,
-        gravity,
-    }
+    Eq153To155 { inertial, velocity, gravity }
 }
 
 #[test]
@@ -149,10 +138,7 @@ fn kinetic_energy_matches_eq146() {
         let alpha = t_map() * q;
         let k_report = kinetic_energy_eq146(M_ROD, L, M_TIP, &(t_map() * qd), &alpha);
         let err = rel(k_tree, k_report, 0.0);
-        assert!(
-            err < TOL,
-            "K: tree {k_tree} vs eq. 146 {k_report} (rel {err:e}) at q = {q}, qd = {qd}"
-        );
+        assert!(err < TOL, "K: tree {k_tree} vs eq. 146 {k_report} (rel {err:e}) at q = {q}, qd = {qd}");
     }
 }
 
@@ -169,10 +155,7 @@ fn potential_matches_eq142_to_144() {
         let v_tree = tree.potential_energy(&tr);
         let v_report = potential_energy_eq142(M_ROD, L, M_TIP, G, &alpha);
         let err = rel(v_tree, v_report, v_scale);
-        assert!(
-            err < TOL,
-            "V: tree {v_tree} vs eq. 142 potential {v_report} (rel {err:e}) at q = {q}"
-        );
+        assert!(err < TOL, "V: tree {v_tree} vs eq. 142 potential {v_report} (rel {err:e}) at q = {q}");
 
         // -dV/dalpha by central differences (step 1e-6: truncation ~1e-12, roundoff ~1e-9 N m)
         let h = 1e-6;
@@ -181,16 +164,12 @@ fn potential_matches_eq142_to_144() {
             let mut am = alpha;
             ap[i] += h;
             am[i] -= h;
-            -(potential_energy_eq142(M_ROD, L, M_TIP, G, &ap)
-                - potential_energy_eq142(M_ROD, L, M_TIP, G, &am))
+            -(potential_energy_eq142(M_ROD, L, M_TIP, G, &ap) - potential_energy_eq142(M_ROD, L, M_TIP, G, &am))
                 / (2.0 * h)
         });
         let f = gravity_forces_eq142_144(&alpha);
         let err = rel_vec(&grad, &f, G * L * M_ROD);
-        assert!(
-            err < 1e-8,
-            "-grad V {grad} vs eq. 142-144 {f} (rel {err:e})"
-        );
+        assert!(err < 1e-8, "-grad V {grad} vs eq. 142-144 {f} (rel {err:e})");
     }
 }
 
@@ -205,11 +184,7 @@ fn gravity_forces_match_eq142_to_144() {
         let f_rel = t_map().transpose() * gravity_forces_eq142_144(&alpha);
         let g_tree = tree.gravity(&tr);
         let err = rel_vec(&g_tree, &(-f_rel), scale);
-        assert!(
-            err < TOL,
-            "g(q) {g_tree} vs -T^T F(142-144) {} (rel {err:e}) at q = {q}",
-            -f_rel
-        );
+        assert!(err < TOL, "g(q) {g_tree} vs -T^T F(142-144) {} (rel {err:e}) at q = {q}", -f_rel);
     }
 }
 
@@ -227,8 +202,7 @@ fn equations_of_motion_match_corrected_eq153_to_155() {
 
         // M(q) = T^T M_abs T, M_abs column j = inertial part at alpha_ddot = e_j
         let m_abs = Matrix3::from_fn(|i, j| {
-            eq153_155_corrected(&alpha, &zero, &Vector3::from_fn(|k, _| f64::from(k == j))).inertial
-                [i]
+            eq153_155_corrected(&alpha, &zero, &Vector3::from_fn(|k, _| f64::from(k == j))).inertial[i]
         });
         let m_tree = tree.mass_matrix(&tr);
         let m_rel = t.transpose() * m_abs * t;
@@ -240,10 +214,7 @@ fn equations_of_motion_match_corrected_eq153_to_155() {
         let b_report = t.transpose() * e.velocity;
         let v_scale = (M_ROD + M_TIP) * L * L * w.amax().powi(2);
         let err = rel_vec(&b_tree, &b_report, v_scale);
-        assert!(
-            err < TOL,
-            "B qd {b_tree} vs eq. 153-155 {b_report} (rel {err:e}) at q = {q}, qd = {qd}"
-        );
+        assert!(err < TOL, "B qd {b_tree} vs eq. 153-155 {b_report} (rel {err:e}) at q = {q}, qd = {qd}");
 
         let g_tree = tree.gravity(&tr);
         let g_report = t.transpose() * e.gravity;
@@ -258,9 +229,6 @@ fn equations_of_motion_match_corrected_eq153_to_155() {
         let q_abs = e.inertial + e.velocity + e.gravity;
         let scale = m_qdd.amax().max(b_tree.amax()).max(g_tree.amax());
         let err = rel_vec(&q_abs, &moments_abs, scale);
-        assert!(
-            err < TOL,
-            "eq. 153-155 residual (rel {err:e}) at q = {q}, qd = {qd}, qdd = {qdd}"
-        );
+        assert!(err < TOL, "eq. 153-155 residual (rel {err:e}) at q = {q}, qd = {qd}, qdd = {qdd}");
     }
 }
