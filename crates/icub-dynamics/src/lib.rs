@@ -35,6 +35,7 @@ pub mod newton_euler;
 pub mod params;
 pub mod pendulum;
 pub mod planar_tree;
+pub mod trig;
 
 pub use error::{DynamicsError, ParamError, ParamResult, Result};
 pub use impact::{ImpactInfo, ImpactValidity, relabel};

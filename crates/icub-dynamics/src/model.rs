@@ -47,6 +47,8 @@ pub struct Model {
     params: Params,
     tree: PlanarTree<NJ>,
     armature: Vector6<f64>,
+    /// The armature in absolute coordinates, `T⁻ᵀ diag(armature) T⁻¹`.
+    armature_abs: Matrix6<f64>,
     viscous: Vector6<f64>,
     coulomb: Vector6<f64>,
     /// Six links plus the stance foot (kg).
@@ -61,8 +63,12 @@ impl Model {
         let tree = PlanarTree::new(links, params.gravity_m_s2);
         let total_mass_kg = tree.total_mass_kg() + params.foot.mass_kg;
         let j = &params.joints;
+        let armature = Vector6::from(j.armature_kgm2);
+        let t_inv = tree.angle_map_inverse();
+        let armature_abs = t_inv.transpose() * Matrix6::from_diagonal(&armature) * t_inv;
         Ok(Model {
-            armature: Vector6::from(j.armature_kgm2),
+            armature,
+            armature_abs,
             viscous: Vector6::from(j.viscous_nms_per_rad),
             coulomb: Vector6::from(j.coulomb_nm),
             tree,
@@ -157,11 +163,14 @@ impl Model {
         check_finite("q", q)?;
         check_finite("qd", qd)?;
         check_finite("tau", tau)?;
+        // Solved in absolute link angles, where M_a and S ȧ² share their trigonometry:
+        // (M_a + T⁻ᵀ A T⁻¹) ä = T⁻ᵀ (τ − F) − S ȧ² − g_a, then q̈ = T⁻¹ ä.
         let tr = self.tree.trig(q);
-        let m = self.mass_matrix_trig(&tr);
-        let rhs = tau - self.tree.coriolis_forces(&tr, qd) - self.tree.gravity(&tr) - self.friction(qd);
-        match Cholesky::new(m) {
-            Some(c) => Ok(c.solve(&rhs)),
+        let ad = self.tree.abs_rates(qd);
+        let (m_abs, h_abs) = self.tree.mass_matrix_and_bias_abs(&tr, &ad);
+        let rhs = self.tree.map_inverse_transpose(&(tau - self.friction(qd))) - h_abs - self.tree.gravity_abs(&tr);
+        match Cholesky::new(m_abs + self.armature_abs) {
+            Some(c) => Ok(self.tree.map_inverse(&c.solve(&rhs))),
             None => Err(DynamicsError::MassMatrixNotSpd { input: "q" }),
         }
     }

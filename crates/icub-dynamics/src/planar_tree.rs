@@ -106,8 +106,9 @@ impl<const N: usize> Trig<N> {
 #[derive(Clone, Debug)]
 pub struct PlanarTree<const N: usize> {
     links: [Link; N],
-    /// `a = T q + a0` (constant).
+    /// `a = T q + a0` (constant), and `T⁻¹` (T is lower triangular with ±1 on the diagonal).
     t: SMatrix<f64, N, N>,
+    t_inv: SMatrix<f64, N, N>,
     a0: SVector<f64, N>,
     /// Kinetic-energy coefficients: `P` symmetric, `Q` antisymmetric (kg m^2).
     p: SMatrix<f64, N, N>,
@@ -180,7 +181,9 @@ impl<const N: usize> PlanarTree<N> {
                 }
             }
         }
-        PlanarTree { links, t, a0, p, q, grav_cos, grav_sin, gravity_m_s2, ancestors }
+        // Lower triangular with diagonal entries ±1 (signs are checked by the callers' validation).
+        let t_inv = t.try_inverse().expect("angle map T is triangular with a nonzero diagonal");
+        PlanarTree { links, t, t_inv, a0, p, q, grav_cos, grav_sin, gravity_m_s2, ancestors }
     }
 
     pub fn links(&self) -> &[Link; N] {
@@ -189,6 +192,11 @@ impl<const N: usize> PlanarTree<N> {
     /// The constant map `a = T q + a0` (T, a0).
     pub fn angle_map(&self) -> (&SMatrix<f64, N, N>, &SVector<f64, N>) {
         (&self.t, &self.a0)
+    }
+
+    /// `T⁻¹`, mapping absolute rates and accelerations back to joint space.
+    pub fn angle_map_inverse(&self) -> &SMatrix<f64, N, N> {
+        &self.t_inv
     }
     pub fn gravity_m_s2(&self) -> f64 {
         self.gravity_m_s2
@@ -208,14 +216,63 @@ impl<const N: usize> PlanarTree<N> {
         self.ancestors[k][j]
     }
 
+    /// `T v` by one pass over the angle tree: `(T v)_k = (T v)_{angle_parent(k)} + sign_k v_k`.
+    #[inline]
+    pub fn map(&self, v: &SVector<f64, N>) -> SVector<f64, N> {
+        let mut a = SVector::<f64, N>::zeros();
+        for k in 0..N {
+            let base = self.links[k].angle_parent.map_or(0.0, |r| a[r]);
+            a[k] = base + self.links[k].sign * v[k];
+        }
+        a
+    }
+
+    /// `Tᵀ v`: `(Tᵀ v)_j = sign_j Σ_{k in the angle subtree of j} v_k`, accumulated leaves first.
+    #[inline]
+    pub fn map_transpose(&self, v: &SVector<f64, N>) -> SVector<f64, N> {
+        let mut u = *v;
+        for k in (0..N).rev() {
+            if let Some(r) = self.links[k].angle_parent {
+                u[r] += u[k];
+            }
+        }
+        for k in 0..N {
+            u[k] *= self.links[k].sign;
+        }
+        u
+    }
+
+    /// `T⁻¹ w`: `(T⁻¹ w)_k = sign_k (w_k − w_{angle_parent(k)})` (signs are ±1).
+    #[inline]
+    pub fn map_inverse(&self, w: &SVector<f64, N>) -> SVector<f64, N> {
+        SVector::<f64, N>::from_fn(|k, _| {
+            let base = self.links[k].angle_parent.map_or(0.0, |r| w[r]);
+            self.links[k].sign * (w[k] - base)
+        })
+    }
+
+    /// `T⁻ᵀ v`: `(T⁻ᵀ v)_j = sign_j v_j − Σ_{angle_parent(k) = j} sign_k v_k`.
+    #[inline]
+    pub fn map_inverse_transpose(&self, v: &SVector<f64, N>) -> SVector<f64, N> {
+        let mut u = SVector::<f64, N>::zeros();
+        for k in 0..N {
+            let sv = self.links[k].sign * v[k];
+            u[k] += sv;
+            if let Some(r) = self.links[k].angle_parent {
+                u[r] -= sv;
+            }
+        }
+        u
+    }
+
     /// Absolute angles and their sines/cosines: `a = T q + a0` (rad).
     #[inline]
     pub fn trig(&self, q: &SVector<f64, N>) -> Trig<N> {
-        let a = self.t * q + self.a0;
+        let a = self.map(q) + self.a0;
         let mut sin = SVector::<f64, N>::zeros();
         let mut cos = SVector::<f64, N>::zeros();
         for i in 0..N {
-            let (s, c) = a[i].sin_cos();
+            let (s, c) = crate::trig::sin_cos(a[i]);
             sin[i] = s;
             cos[i] = c;
         }
@@ -225,7 +282,7 @@ impl<const N: usize> PlanarTree<N> {
     /// Absolute angular velocities `ȧ = T q̇` (rad/s).
     #[inline]
     pub fn abs_rates(&self, qd: &SVector<f64, N>) -> SVector<f64, N> {
-        self.t * qd
+        self.map(qd)
     }
 
     /// Mass matrix in absolute angles: `M_a,ij = P_ij cos(a_i - a_j) + Q_ij sin(a_i - a_j)` (kg m^2).
@@ -241,6 +298,33 @@ impl<const N: usize> PlanarTree<N> {
             }
         }
         m
+    }
+
+    /// `M_a` and the velocity terms `S (ȧ ∘ ȧ)` together, sharing each
+    /// `cos(a_i − a_j)`, `sin(a_i − a_j)` (the forward-dynamics hot path).
+    #[inline]
+    pub fn mass_matrix_and_bias_abs(
+        &self,
+        tr: &Trig<N>,
+        ad: &SVector<f64, N>,
+    ) -> (SMatrix<f64, N, N>, SVector<f64, N>) {
+        let mut m = SMatrix::<f64, N, N>::zeros();
+        let mut h = SVector::<f64, N>::zeros();
+        let ad2 = ad.component_mul(ad);
+        for i in 0..N {
+            m[(i, i)] = self.p[(i, i)];
+            for j in 0..i {
+                let (c, s) = (tr.cos_diff(i, j), tr.sin_diff(i, j));
+                let (p, q) = (self.p[(i, j)], self.q[(i, j)]);
+                let mij = p * c + q * s;
+                m[(i, j)] = mij;
+                m[(j, i)] = mij;
+                let sij = p * s - q * c;
+                h[i] += sij * ad2[j];
+                h[j] -= sij * ad2[i];
+            }
+        }
+        (m, h)
     }
 
     /// `S_ij = P_ij sin(a_i - a_j) - Q_ij cos(a_i - a_j)` (antisymmetric, kg m^2).
@@ -271,7 +355,29 @@ impl<const N: usize> PlanarTree<N> {
     /// exactly symmetric (the lower triangle is mirrored).
     #[inline]
     pub fn mass_matrix(&self, tr: &Trig<N>) -> SMatrix<f64, N, N> {
-        let mut m = self.t.tr_mul(&(self.mass_matrix_abs(tr) * self.t));
+        // Tᵀ M_a T in place with the tree structure: column j of T is sign_j times the
+        // indicator of j's angle subtree, so M_a T sums columns over subtrees (leaves
+        // first), and Tᵀ (·) does the same over rows.
+        let mut m = self.mass_matrix_abs(tr);
+        for k in (0..N).rev() {
+            if let Some(r) = self.links[k].angle_parent {
+                for i in 0..N {
+                    m[(i, r)] += m[(i, k)];
+                }
+            }
+        }
+        for k in (0..N).rev() {
+            if let Some(r) = self.links[k].angle_parent {
+                for j in 0..N {
+                    m[(r, j)] += m[(k, j)];
+                }
+            }
+        }
+        for i in 0..N {
+            for j in 0..N {
+                m[(i, j)] *= self.links[i].sign * self.links[j].sign;
+            }
+        }
         for i in 0..N {
             for j in 0..i {
                 m[(j, i)] = m[(i, j)];
@@ -296,13 +402,13 @@ impl<const N: usize> PlanarTree<N> {
     #[inline]
     pub fn coriolis_forces(&self, tr: &Trig<N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
         let ad = self.abs_rates(qd);
-        self.t.transpose() * (self.s_matrix(tr) * ad.component_mul(&ad))
+        self.map_transpose(&(self.s_matrix(tr) * ad.component_mul(&ad)))
     }
 
     /// Gravity torques in joint space `g(q) = Tᵀ g_a` (N m).
     #[inline]
     pub fn gravity(&self, tr: &Trig<N>) -> SVector<f64, N> {
-        self.t.tr_mul(&self.gravity_abs(tr))
+        self.map_transpose(&self.gravity_abs(tr))
     }
 
     /// Potential energy `V = g Σ m_k z_k` of the links (J), zero at the origin's height.
@@ -374,5 +480,26 @@ impl<const N: usize> PlanarTree<N> {
             }
         }
         jac_abs * self.t
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::Model;
+    use nalgebra::Vector6;
+
+    /// The O(N) tree maps equal the products with the matrices T, Tᵀ, T⁻¹, T⁻ᵀ.
+    #[test]
+    fn tree_maps_equal_matrix_products() {
+        let model = Model::icub();
+        let tree = model.tree();
+        let (t, _) = tree.angle_map();
+        let ti = tree.angle_map_inverse();
+        let v = Vector6::new(0.3, -1.2, 0.7, 2.0, -0.4, 0.9);
+        assert!((tree.map(&v) - t * v).amax() < 1e-15);
+        assert!((tree.map_transpose(&v) - t.transpose() * v).amax() < 1e-15);
+        assert!((tree.map_inverse(&v) - ti * v).amax() < 1e-15);
+        assert!((tree.map_inverse_transpose(&v) - ti.transpose() * v).amax() < 1e-15);
+        assert!((t * ti - nalgebra::Matrix6::identity()).amax() == 0.0);
     }
 }
