@@ -26,7 +26,7 @@ number (22); the second copy is a duplicate and A(4,4) is eq. 23.
 
 Usage:
     python3 tools/derive/report_section3.py            # conventions, per-equation verdicts
-    python3 tools/derive/report_section3.py --markdown # the table of docs/_parts/eq_1_110.md
+    python3 tools/derive/report_section3.py --markdown # the table of docs/report_eq_1_110.md
     python3 tools/derive/report_section3.py --check    # exit 1 if any verdict changed
 
 Needs sympy only (no LaTeX parser at run time).

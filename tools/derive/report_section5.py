@@ -5,7 +5,7 @@ Checks every printed equation of report section 5.3 (eq. 156-188, the iCub
 derived with Lagrange's equations) and of section 5.2 (eq. 133-155, the
 triple-rod pendulum) against our own derivation, and, more briefly, Kane's
 equations of section 4 (eq. 115-132) and the linear model (eq. 189-192).
-Findings are written up in docs/_parts/eq_156_188.md.
+Findings are written up in docs/report_eq_111_192.md.
 
     python3 tools/derive/report_section5.py              # run all checks, print findings
     python3 tools/derive/report_section5.py --markdown   # also print the errata table rows

@@ -8,6 +8,9 @@
 //! Microsystems 1993). Accuracy: within 2 ulp of `f64::sin_cos` for |x| < 1e5
 //! (tested); larger or non-finite arguments fall back to the standard library.
 
+// The coefficients are quoted digit for digit from the source, beyond f64 precision.
+#![allow(clippy::excessive_precision)]
+
 const S1: f64 = -1.666_666_666_666_663_243_48e-01;
 const S2: f64 = 8.333_333_333_322_489_461_24e-03;
 const S3: f64 = -1.984_126_982_985_794_931_34e-04;
@@ -42,7 +45,7 @@ fn kernel(r: f64) -> (f64, f64) {
 /// `(sin x, cos x)`.
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() < 1e5) {
+    if x.is_nan() || x.abs() >= 1e5 {
         return x.sin_cos();
     }
     // Round to nearest by truncation (f64::round is a libm call on baseline x86-64).

@@ -1,7 +1,7 @@
 //! The triple-rod pendulum of report section 5.2 (Figure 3) built as a planar
 //! tree, against the report's closed forms: the kinetic energy (eq. 146), the
 //! generalised gravity forces (eq. 142-144) and the equations of motion
-//! (eq. 153-155, as corrected in `docs/_parts/eq_156_188.md`; the printed ones
+//! (eq. 153-155, as corrected in `docs/report_eq_111_192.md`; the printed ones
 //! have lost squares on the rates and carry wrong gravity and moment terms).
 //!
 //! Report angles `alpha_i` are absolute and measured from the downward

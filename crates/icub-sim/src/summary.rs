@@ -1,8 +1,10 @@
-//! A plain-text summary of a model: what the CLI prints until the simulator lands.
+//! Plain-text summaries the CLI prints: of a model, and of a run.
 
 use std::fmt::Write;
 
 use icub_dynamics::{JOINT_NAMES, Model, nalgebra::Vector6};
+
+use crate::record::Summary;
 
 /// Masses, lengths, COM height and the linearised COG row (report eq. 240) of `model`.
 pub fn model_summary(model: &Model) -> String {
@@ -37,4 +39,43 @@ pub fn model_summary(model: &Model) -> String {
         "(eq. 240 was computed for the report's own Salford-thesis parameters, not the iCub's; see docs/model.md)"
     );
     s
+}
+
+/// The end-of-run table: outcome, steps, distance, speed against real time,
+/// and per joint the RMS tracking error and the peak torque against its limit.
+pub fn run_summary(name: &str, s: &Summary, wall_s: f64) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "scenario: {name}");
+    let _ = writeln!(out, "outcome: {}", s.outcome);
+    let _ = writeln!(
+        out,
+        "simulated: {:.3} s in {:.3} s wall ({:.0}x real time)",
+        s.duration_s,
+        wall_s,
+        s.duration_s / wall_s.max(1e-9)
+    );
+    let _ = writeln!(out, "steps: {}   distance: {:.3} m", s.steps, s.distance_m);
+    let _ = writeln!(
+        out,
+        "\n{:<14} {:>12} {:>12} {:>10} {:>10}",
+        "joint", "RMS err rad", "peak |τ| Nm", "limit Nm", "saturated"
+    );
+    let mut over = Vec::new();
+    for (i, joint) in JOINT_NAMES.iter().enumerate() {
+        let limit = s.torque_limit_nm[i].map_or("none".to_string(), |l| format!("{l:.1}"));
+        let _ = writeln!(
+            out,
+            "{:<14} {:>12.3e} {:>12.2} {:>10} {:>10}",
+            joint, s.rms_error_rad[i], s.peak_torque_nm[i], limit, s.saturated_samples[i]
+        );
+        if s.saturated_samples[i] > 0 {
+            over.push(*joint);
+        }
+    }
+    if over.is_empty() {
+        let _ = writeln!(out, "\nall torques within the iCub's limits");
+    } else {
+        let _ = writeln!(out, "\nEXCEEDS THE ROBOT'S TORQUE LIMITS at: {}", over.join(", "));
+    }
+    out
 }
