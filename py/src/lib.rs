@@ -241,6 +241,27 @@ impl Model {
         out_points(py, &self.inner.joint_positions(&q))
     }
 
+    /// Rigid impact of the swing foot with leg relabelling (report eq. 194-196).
+    ///
+    /// ``q``: configuration at touchdown, rad; ``qd``: rates just before, rad/s;
+    /// each shape (6,). Returns ``(q_plus, qd_plus, impulse)``: the relabelled
+    /// post-impact state (the old swing leg is the new stance leg), shapes (6,),
+    /// and the impulse of the ground on the robot at the swing ankle, ``[x, z]``,
+    /// shape (2,), N s. Whether the touchdown is physical (upward impulse inside
+    /// the friction cone, rear foot lifting off) is up to the caller to judge.
+    #[allow(clippy::type_complexity)]
+    fn impact<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+        let q = vec6(q, "q")?;
+        let qd = vec6(qd, "qd")?;
+        let (q_plus, qd_plus, info) = self.inner.impact(&q, &qd).map_err(|e| errors::dynamics_error(py, &e))?;
+        Ok((out_vec6(py, &q_plus), out_vec6(py, &qd_plus), out_vec2(py, &info.impulse_ns)))
+    }
+
     fn __repr__(&self) -> String {
         let p = self.inner.params();
         let armature = p.joints.armature_kgm2.iter().any(|&a| a != 0.0);

@@ -195,3 +195,35 @@ def test_links(model):
     total = sum(l["mass_kg"] for l in links) + p["foot"]["mass_kg"]
     assert model.total_mass_kg == pytest.approx(total)
     assert math.isclose(links[4]["offset_rad"], math.pi)
+
+
+def _touchdown(model):
+    """A double-support posture with the swing ankle on the ground in front, by Newton on θ1."""
+    q = np.array([0.2, 0.0, 0.0, -0.2, 0.4, 0.0])
+    for _ in range(50):
+        z = model.swing_ankle(q)[1]
+        h = 1e-7
+        dq = np.zeros(6)
+        dq[0] = h
+        dz = (model.swing_ankle(q + dq)[1] - model.swing_ankle(q - dq)[1]) / (2 * h)
+        q[0] -= z / dz
+    return q
+
+
+def test_impact_relabels_and_stops_the_landing_foot(model):
+    q = _touchdown(model)
+    assert abs(model.swing_ankle(q)[1]) < 1e-12 and model.swing_ankle(q)[0] > 0.1
+    qd = np.array([1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    q_plus, qd_plus, impulse = model.impact(q, qd)
+    assert q_plus.shape == (6,) and qd_plus.shape == (6,) and impulse.shape == (2,)
+    assert impulse[1] > 0.0, "the ground pushes up"
+    # Relabelling: the new swing ankle is where the old stance ankle was.
+    step = model.swing_ankle(q)
+    np.testing.assert_allclose(model.swing_ankle(q_plus), -step, atol=1e-12)
+    # The new stance leg's ankle is the old swing ankle, which stopped: the kinetic energy
+    # of the relabelled pinned model is the post-impact energy, and it did not increase.
+    ke_before = model.energy(q, qd)[0]
+    ke_after = model.energy(q_plus, qd_plus)[0]
+    assert ke_after <= ke_before
+    with pytest.raises(ValueError, match="qd"):
+        model.impact(q, np.full(6, np.nan))

@@ -58,3 +58,7 @@ class Model:
         """Swing-ankle [x, z], (2,), m."""
     def joint_positions(self, q: ArrayLike) -> NDArray[np.float64]:
         """(6, 2), m: stance ankle, stance knee, hip, waist, swing knee, swing ankle."""
+    def impact(
+        self, q: ArrayLike, qd: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """(q_plus (6,), qd_plus (6,), impulse [x, z] (2,) N s), relabelled."""
