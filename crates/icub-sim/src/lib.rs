@@ -8,6 +8,7 @@
 pub mod controller;
 pub mod gait;
 pub mod integrator;
+pub mod log;
 pub mod record;
 pub mod reference;
 pub mod sim;
