@@ -13,13 +13,16 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 # Versions that work together here (shared/TOOLCHAIN.md): maturin 1.16 builds
 # the abi3 wheel; pin is Pinocchio, used only by py/tests/test_pinocchio.py;
-# mypy provides stubtest, which checks _native.pyi against the built module.
+# mypy provides stubtest, which checks _native.pyi against the built module; mcap (the
+# official reader) and jsonschema check the simulator's MCAP logs (test_mcap_logs.py).
 PY_DEPS=(
     "maturin==1.16.0"
     "numpy==2.4.6"
     "pytest==9.2.0"
     "pin==4.1.0"
     "mypy==2.4.1"
+    "mcap==1.6.0"
+    "jsonschema==4.26.0"
 )
 
 if [ ! -x .venv/bin/python ]; then
