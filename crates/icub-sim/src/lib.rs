@@ -11,6 +11,7 @@ pub mod integrator;
 pub mod log;
 pub mod record;
 pub mod reference;
+pub mod scenario;
 pub mod sim;
 pub mod summary;
 

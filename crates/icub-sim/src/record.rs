@@ -172,6 +172,45 @@ impl Recorder for MemoryRecorder {
     }
 }
 
+/// A borrowed recorder records.
+impl<R: Recorder + ?Sized> Recorder for &mut R {
+    fn sample(&mut self, s: &Sample) -> std::io::Result<()> {
+        (**self).sample(s)
+    }
+    fn impact(&mut self, e: &ImpactEvent) -> std::io::Result<()> {
+        (**self).impact(e)
+    }
+    fn finish(&mut self, summary: &Summary) -> std::io::Result<()> {
+        (**self).finish(summary)
+    }
+}
+
+/// A boxed recorder records.
+impl<R: Recorder + ?Sized> Recorder for Box<R> {
+    fn sample(&mut self, s: &Sample) -> std::io::Result<()> {
+        (**self).sample(s)
+    }
+    fn impact(&mut self, e: &ImpactEvent) -> std::io::Result<()> {
+        (**self).impact(e)
+    }
+    fn finish(&mut self, summary: &Summary) -> std::io::Result<()> {
+        (**self).finish(summary)
+    }
+}
+
+/// Feeds every recorder of the list, in order.
+impl<R: Recorder> Recorder for Vec<R> {
+    fn sample(&mut self, s: &Sample) -> std::io::Result<()> {
+        self.iter_mut().try_for_each(|r| r.sample(s))
+    }
+    fn impact(&mut self, e: &ImpactEvent) -> std::io::Result<()> {
+        self.iter_mut().try_for_each(|r| r.impact(e))
+    }
+    fn finish(&mut self, summary: &Summary) -> std::io::Result<()> {
+        self.iter_mut().try_for_each(|r| r.finish(summary))
+    }
+}
+
 /// Forwards to several recorders in turn.
 impl<A: Recorder, B: Recorder> Recorder for (A, B) {
     fn sample(&mut self, s: &Sample) -> std::io::Result<()> {

@@ -189,6 +189,7 @@ pub fn simulate(
         let cmd = controller.update(t, &Measurement { q: x.q, qd: x.qd }, &r);
         let (mut tau, saturated) = saturate(&cmd, &limits, options.saturate_torques);
         for i in 0..6 {
+            // f64::max ignores a NaN command, which ends the run as diverged just below.
             peak[i] = f64::max(peak[i], cmd[i].abs());
             saturated_samples[i] += saturated[i] as usize;
         }

@@ -1,42 +1,129 @@
-//! `icub-sim`: the command-line front of icub-walk.
+//! `icub-sim`: run walking scenarios of the sagittal iCub and log them.
 //!
-//! Until the hybrid simulator lands (issue 3) it prints the model summary of
-//! the default iCub parameters, or of a parameter file given as the argument.
+//! With no arguments it runs the default scenario (`walk_pd`), prints the
+//! summary table and writes `out/walk_pd.mcap` (open it in Foxglove).
 
+use std::path::PathBuf;
 use std::process::ExitCode;
 
+use clap::{Parser, Subcommand};
 use icub_dynamics::{Model, Params};
+use icub_sim::record::{Recorder, Sample, Summary};
+use icub_sim::scenario::{BUILTIN, DEFAULT_SCENARIO, Scenario};
+use indicatif::{ProgressBar, ProgressStyle};
+
+#[derive(Parser)]
+#[command(name = "icub-sim", version, about = "Simulate the iCub walking in the sagittal plane")]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a scenario (a TOML file or a built-in name; default: walk_pd).
+    Run {
+        scenario: Option<String>,
+        /// MCAP log to write (default: out/<scenario>.mcap).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Also write CSV files (samples.csv, impacts.csv, summary.json) into this folder.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// Write no MCAP log.
+        #[arg(long)]
+        no_log: bool,
+        /// No progress bar.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// List the built-in scenarios.
+    Scenarios,
+    /// Print the model summary: masses, lengths, COM height, linear COG row (report eq. 240).
+    Model {
+        /// A .json or .toml parameter file (default: the embedded iCub 2.5).
+        params: Option<PathBuf>,
+    },
+}
+
+/// Advances a progress bar with simulated time.
+struct Progress(ProgressBar);
+
+impl Recorder for Progress {
+    fn sample(&mut self, s: &Sample) -> std::io::Result<()> {
+        if ((s.t_s * 1000.0).round() as u64).is_multiple_of(100) {
+            self.0.set_position((s.t_s * 1000.0) as u64);
+        }
+        Ok(())
+    }
+    fn finish(&mut self, _: &Summary) -> std::io::Result<()> {
+        self.0.finish_and_clear();
+        Ok(())
+    }
+}
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let params = match args.as_slice() {
-        [] => Params::icub(),
-        [flag] if flag == "-h" || flag == "--help" => {
-            println!(
-                "usage: icub-sim [PARAMS.json|PARAMS.toml]\n\nPrints the sagittal model summary (default: the embedded iCub 2.5)."
-            );
-            return ExitCode::SUCCESS;
+    let cli = Cli::parse();
+    let result = match cli.command {
+        None => run(DEFAULT_SCENARIO, None, None, false, false),
+        Some(Command::Run { scenario, out, csv, no_log, quiet }) => {
+            run(scenario.as_deref().unwrap_or(DEFAULT_SCENARIO), out, csv, no_log, quiet)
         }
-        [path] => match Params::from_file(path) {
-            Ok(p) => p,
-            Err(e) => {
-                eprintln!("icub-sim: {e}");
-                return ExitCode::from(2);
+        Some(Command::Scenarios) => {
+            for (name, _) in BUILTIN {
+                let s = Scenario::builtin(name).expect("built-in scenarios parse");
+                println!("{name:<14} {}", s.description);
             }
-        },
-        _ => {
-            eprintln!("icub-sim: expected at most one argument (a parameter file); see --help");
-            return ExitCode::from(2);
+            Ok(())
         }
+        Some(Command::Model { params }) => model_summary(params),
     };
-    match Model::new(params) {
-        Ok(model) => {
-            print!("{}", icub_sim::summary::model_summary(&model));
-            ExitCode::SUCCESS
-        }
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("icub-sim: {e}");
             ExitCode::from(2)
         }
     }
+}
+
+fn model_summary(params: Option<PathBuf>) -> Result<(), String> {
+    let p = match params {
+        Some(path) => Params::from_file(path).map_err(|e| e.to_string())?,
+        None => Params::icub(),
+    };
+    let model = Model::new(p).map_err(|e| e.to_string())?;
+    print!("{}", icub_sim::summary::model_summary(&model));
+    Ok(())
+}
+
+fn run(name: &str, out: Option<PathBuf>, csv: Option<PathBuf>, no_log: bool, quiet: bool) -> Result<(), String> {
+    let (scenario, path) = Scenario::load(name).map_err(|e| e.to_string())?;
+    let base = path.as_deref().and_then(|p| p.parent()).map(|p| p.to_path_buf());
+    let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new((scenario.sim.duration_s * 1000.0) as u64) };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} ms simulated ({elapsed})").expect("valid template"),
+    );
+    let mut all: Vec<Box<dyn Recorder>> = vec![Box::new(Progress(bar))];
+    let mcap_path = (!no_log).then(|| out.unwrap_or_else(|| PathBuf::from(format!("out/{}.mcap", scenario.name))));
+    if let Some(p) = &mcap_path {
+        if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).map_err(|e| format!("cannot create `{}`: {e}", dir.display()))?;
+        }
+        all.push(Box::new(icub_sim::log::McapRecorder::create(p).map_err(|e| e.to_string())?));
+    }
+    if let Some(dir) = &csv {
+        all.push(Box::new(icub_sim::log::CsvRecorder::create(dir).map_err(|e| e.to_string())?));
+    }
+    let started = std::time::Instant::now();
+    let summary = scenario.run(base.as_deref(), &mut all).map_err(|e| e.to_string())?;
+    let wall = started.elapsed().as_secs_f64();
+    print!("{}", icub_sim::summary::run_summary(&scenario.name, &summary, wall));
+    if let Some(p) = mcap_path {
+        println!("log: {}", p.display());
+    }
+    if let Some(d) = csv {
+        println!("csv: {}", d.display());
+    }
+    Ok(())
 }

@@ -147,10 +147,13 @@ impl StepGait {
     }
 
     /// The double-support posture a walk starts from, at rest: stance ankle at
-    /// the origin, swing ankle one step behind on the ground, hip midway at `H`.
+    /// the origin, swing ankle one step behind on the ground, and the hip above
+    /// the stance ankle at `H`. Starting with the hip midway between the feet
+    /// would put the COM `L/2` behind the stance ankle, and accelerating it
+    /// forward from rest there needs the centre of pressure behind the heel.
     pub fn initial_pose(&self) -> Result<Vector6<f64>, GaitError> {
         let l = self.p.step_length_m;
-        self.joint_angles(Vector2::new(-l / 2.0, self.p.hip_height_m), Vector2::new(-l, 0.0))
+        self.joint_angles(Vector2::new(0.0, self.p.hip_height_m), Vector2::new(-l, 0.0))
     }
 
     /// Joint angles for a hip and swing-ankle position in the stance-ankle frame,

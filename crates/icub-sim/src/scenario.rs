@@ -1,0 +1,243 @@
+//! Scenarios: a model, a gait, a controller and simulation options in one
+//! TOML file, validated strictly (an unknown key is an error naming the key
+//! path and line). Built-in scenarios are embedded in the binary.
+
+use std::path::{Path, PathBuf};
+
+use icub_dynamics::{Model, Params, nalgebra::Vector6};
+use serde::{Deserialize, Serialize};
+
+use crate::controller::{Controller, Feedforward, JointPd};
+use crate::gait::{StepGait, StepParams};
+use crate::record::{Recorder, Summary};
+use crate::reference::{HoldPose, Reference};
+use crate::sim::{SimError, SimOptions, simulate};
+
+/// The built-in scenarios: (name, TOML text). The first is the default.
+pub const BUILTIN: [(&str, &str); 4] = [
+    ("walk_pd", include_str!("../scenarios/walk_pd.toml")),
+    ("walk_fast", include_str!("../scenarios/walk_fast.toml")),
+    ("walk_tipping", include_str!("../scenarios/walk_tipping.toml")),
+    ("hold_pinned", include_str!("../scenarios/hold_pinned.toml")),
+];
+
+/// Name of the scenario `cargo run --release` runs.
+pub const DEFAULT_SCENARIO: &str = "walk_pd";
+
+/// A scenario file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    #[serde(default)]
+    pub model: ModelSpec,
+    #[serde(default)]
+    pub sim: SimOptions,
+    pub gait: GaitSpec,
+    pub controller: ControllerSpec,
+    #[serde(default)]
+    pub initial: InitialSpec,
+}
+
+/// Which parameters the plant uses.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSpec {
+    /// `"icub"`, `"icub_with_armature"`, or a path to a .json/.toml parameter
+    /// file (relative paths are taken from the scenario file's folder).
+    #[serde(default = "default_params")]
+    pub params: String,
+    /// Overrides the parameter set's `use_com_offsets` when given.
+    #[serde(default)]
+    pub use_com_offsets: Option<bool>,
+}
+
+fn default_params() -> String {
+    "icub".into()
+}
+
+impl Default for ModelSpec {
+    fn default() -> Self {
+        ModelSpec { params: default_params(), use_com_offsets: None }
+    }
+}
+
+/// The reference the controller tracks.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum GaitSpec {
+    /// The IK step generator ([`StepGait`]).
+    Step(StepParams),
+    /// Hold a constant pose (rad).
+    Hold { q_rad: [f64; 6] },
+}
+
+/// The controller.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ControllerSpec {
+    /// Computed torque with every joint's error poles at `-wn` (rad/s), damping `zeta`.
+    ComputedTorque { wn_rad_s: f64, zeta: f64 },
+    /// PD plus gravity compensation, gains per joint (N m/rad, N m s/rad).
+    PdGravity { kp: [f64; 6], kd: [f64; 6] },
+}
+
+/// The initial state; by default the gait's starting pose at rest.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    pub q0: Option<[f64; 6]>,
+    pub qd0: Option<[f64; 6]>,
+}
+
+/// Why a scenario cannot run.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    #[error("scenario {source_name}: {message}")]
+    Parse { source_name: String, message: String },
+    #[error("unknown built-in scenario `{0}` (see `icub-sim scenarios`)")]
+    UnknownBuiltin(String),
+    #[error("cannot read scenario `{path}`: {message}")]
+    Io { path: String, message: String },
+    #[error("scenario `{scenario}`: parameters: {source}")]
+    Params { scenario: String, source: icub_dynamics::ParamError },
+    #[error("scenario `{scenario}`: gait: {source}")]
+    Gait { scenario: String, source: crate::reference::GaitError },
+    #[error("scenario `{scenario}`: `{field}` = {value} is invalid ({expected})")]
+    Invalid { scenario: String, field: &'static str, value: f64, expected: &'static str },
+    #[error(transparent)]
+    Sim(#[from] SimError),
+}
+
+impl Scenario {
+    /// Parses TOML; `source_name` (a path or built-in name) appears in errors.
+    pub fn from_toml_str(text: &str, source_name: &str) -> Result<Scenario, ScenarioError> {
+        let err = |message: String| ScenarioError::Parse { source_name: source_name.to_string(), message };
+        let de = toml::Deserializer::parse(text).map_err(|e| err(e.to_string()))?;
+        serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            err(format!("at `{path}`: {}", e.into_inner()))
+        })
+    }
+
+    /// A built-in scenario by name.
+    pub fn builtin(name: &str) -> Result<Scenario, ScenarioError> {
+        let (_, text) =
+            BUILTIN.iter().find(|(n, _)| *n == name).ok_or_else(|| ScenarioError::UnknownBuiltin(name.into()))?;
+        Scenario::from_toml_str(text, name)
+    }
+
+    /// A scenario file, or a built-in name when no such file exists.
+    pub fn load(name_or_path: &str) -> Result<(Scenario, Option<PathBuf>), ScenarioError> {
+        let path = Path::new(name_or_path);
+        if path.exists() {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| ScenarioError::Io { path: name_or_path.into(), message: e.to_string() })?;
+            Ok((Scenario::from_toml_str(&text, name_or_path)?, Some(path.to_path_buf())))
+        } else if name_or_path.ends_with(".toml") {
+            Err(ScenarioError::Io { path: name_or_path.into(), message: "no such file".into() })
+        } else {
+            Ok((Scenario::builtin(name_or_path)?, None))
+        }
+    }
+
+    /// Builds the plant model (relative parameter paths from `base_dir`).
+    pub fn model(&self, base_dir: Option<&Path>) -> Result<Model, ScenarioError> {
+        let scenario = self.name.clone();
+        let mut params = match self.model.params.as_str() {
+            "icub" => Params::icub(),
+            "icub_with_armature" => Params::icub_with_armature(),
+            file => {
+                let p = base_dir.map_or_else(|| PathBuf::from(file), |d| d.join(file));
+                Params::from_file(p).map_err(|source| ScenarioError::Params { scenario: scenario.clone(), source })?
+            }
+        };
+        if let Some(u) = self.model.use_com_offsets {
+            params.use_com_offsets = u;
+        }
+        Model::new(params).map_err(|source| ScenarioError::Params { scenario, source })
+    }
+
+    /// Builds everything and runs it, feeding `recorder`.
+    pub fn run(&self, base_dir: Option<&Path>, recorder: &mut dyn Recorder) -> Result<Summary, ScenarioError> {
+        let model = self.model(base_dir)?;
+        let gait_err = |source| ScenarioError::Gait { scenario: self.name.clone(), source };
+        let (mut reference, start): (Box<dyn Reference>, Vector6<f64>) = match &self.gait {
+            GaitSpec::Step(p) => {
+                let g = StepGait::new(&model, *p).map_err(gait_err)?;
+                let q0 = g.initial_pose().map_err(gait_err)?;
+                (Box::new(g), q0)
+            }
+            GaitSpec::Hold { q_rad } => (Box::new(HoldPose(Vector6::from(*q_rad))), Vector6::from(*q_rad)),
+        };
+        let mut controller: Box<dyn Controller> = match &self.controller {
+            ControllerSpec::ComputedTorque { wn_rad_s, zeta } => {
+                self.positive("controller.wn_rad_s", *wn_rad_s)?;
+                self.positive("controller.zeta", *zeta)?;
+                Box::new(JointPd::computed_torque(model.clone(), *wn_rad_s, *zeta))
+            }
+            ControllerSpec::PdGravity { kp, kd } => {
+                for v in kp.iter().chain(kd) {
+                    if !(v.is_finite() && *v >= 0.0) {
+                        return Err(self.invalid("controller.kp/kd", *v, ">= 0"));
+                    }
+                }
+                Box::new(JointPd::new(model.clone(), Vector6::from(*kp), Vector6::from(*kd), Feedforward::Gravity))
+            }
+        };
+        let q0 = self.initial.q0.map_or(start, Vector6::from);
+        let qd0 = self.initial.qd0.map_or(Vector6::zeros(), Vector6::from);
+        Ok(simulate(&model, &self.sim, reference.as_mut(), controller.as_mut(), q0, qd0, recorder)?)
+    }
+
+    fn positive(&self, field: &'static str, v: f64) -> Result<(), ScenarioError> {
+        if v.is_finite() && v > 0.0 { Ok(()) } else { Err(self.invalid(field, v, "> 0")) }
+    }
+
+    fn invalid(&self, field: &'static str, value: f64, expected: &'static str) -> ScenarioError {
+        ScenarioError::Invalid { scenario: self.name.clone(), field, value, expected }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::record::NullRecorder;
+
+    #[test]
+    fn builtins_parse() {
+        for (name, _) in BUILTIN {
+            let s = Scenario::builtin(name).unwrap();
+            assert_eq!(s.name, name);
+        }
+        assert!(matches!(Scenario::builtin("nope"), Err(ScenarioError::UnknownBuiltin(_))));
+    }
+
+    #[test]
+    fn unknown_keys_name_the_key_path_and_line() {
+        let text = BUILTIN[0].1.replace("step_height_m = 0.025", "step_height_m = 0.025\nstep_hieght_m = 0.02");
+        let msg = Scenario::from_toml_str(&text, "x.toml").unwrap_err().to_string();
+        assert!(msg.contains("step_hieght_m") && msg.contains("x.toml"), "{msg}");
+        assert!(msg.contains("line"), "{msg}");
+        let text = BUILTIN[0].1.replace("duration_s = 10.0", "duration_s = 10.0\ndt = 0.1");
+        let msg = Scenario::from_toml_str(&text, "y").unwrap_err().to_string();
+        assert!(msg.contains("dt") && msg.contains("sim"), "{msg}");
+        let text = BUILTIN[0].1.replace("kind = \"computed_torque\"", "kind = \"magic\"");
+        let msg = Scenario::from_toml_str(&text, "z").unwrap_err().to_string();
+        assert!(msg.contains("magic"), "{msg}");
+    }
+
+    #[test]
+    fn invalid_values_are_named() {
+        let mut s = Scenario::builtin("walk_pd").unwrap();
+        s.controller = ControllerSpec::ComputedTorque { wn_rad_s: -1.0, zeta: 1.0 };
+        let msg = s.run(None, &mut NullRecorder).unwrap_err().to_string();
+        assert!(msg.contains("wn_rad_s"), "{msg}");
+        let mut s = Scenario::builtin("walk_pd").unwrap();
+        s.model.params = "missing_params.toml".into();
+        let msg = s.run(None, &mut NullRecorder).unwrap_err().to_string();
+        assert!(msg.contains("missing_params.toml"), "{msg}");
+    }
+}

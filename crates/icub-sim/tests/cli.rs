@@ -1,0 +1,76 @@
+//! The `icub-sim` binary as a user runs it: the default scenario walks and
+//! writes a readable MCAP whose impacts agree with the printed summary; bad
+//! scenarios fail with a message naming the problem.
+
+use std::process::Command;
+
+fn icub_sim() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_icub-sim"))
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("icub-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn default_run_walks_and_logs() {
+    let dir = tmp("default");
+    let out = dir.join("walk.mcap");
+    let o = icub_sim().args(["run", "-q", "--out"]).arg(&out).arg("--csv").arg(dir.join("csv")).output().unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{text}\n{}", String::from_utf8_lossy(&o.stderr));
+    assert!(text.contains("outcome: completed"), "{text}");
+    assert!(text.contains("steps: 12"), "{text}");
+    assert!(text.contains("all torques within the iCub's limits"), "{text}");
+    let log = icub_sim::log::read_mcap(&out).unwrap();
+    assert!(log.is_complete());
+    let summary = log.summary.as_ref().unwrap();
+    assert_eq!(summary.steps, 12);
+    assert_eq!(log.impacts.len(), 12);
+    for (e, t) in log.impacts.iter().zip(&log.summary_impact_times_s) {
+        assert_eq!(e.t_s, *t, "impact times in the log agree with the summary");
+    }
+    assert_eq!(log.samples.len(), 10_000);
+    assert!(dir.join("csv/samples.csv").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn listing_and_errors() {
+    let o = icub_sim().arg("scenarios").output().unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    for name in ["walk_pd", "walk_fast", "walk_tipping", "hold_pinned"] {
+        assert!(text.contains(name), "{text}");
+    }
+    let o = icub_sim().args(["run", "no_such_scenario"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no_such_scenario"));
+
+    let dir = tmp("bad");
+    let bad = dir.join("bad.toml");
+    let text = icub_sim::scenario::BUILTIN[0].1.replace("substeps = 1", "substeps = 1\nsubstep = 2");
+    std::fs::write(&bad, text).unwrap();
+    let o = icub_sim().arg("run").arg(&bad).arg("--no-log").output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("substep") && err.contains("line"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_tipping_run_reports_its_outcome_and_keeps_its_log() {
+    let dir = tmp("tip");
+    let out = dir.join("tip.mcap");
+    let o = icub_sim().args(["run", "walk_tipping", "-q", "--out"]).arg(&out).output().unwrap();
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("foot tipped"), "{text}");
+    assert!(text.contains("EXCEEDS THE ROBOT'S TORQUE LIMITS"), "{text}");
+    let log = icub_sim::log::read_mcap(&out).unwrap();
+    let s = log.summary.unwrap();
+    assert_eq!(s.outcome.name(), "foot_tipped");
+    assert_eq!(log.samples.len(), s.samples, "every sample up to the end is in the log");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
