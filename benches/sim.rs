@@ -1,6 +1,7 @@
 //! Criterion benchmarks of the simulator: one 1 ms plant step with each
 //! integrator, and a whole 10 s walk (10 000 control periods with the
-//! computed-torque PD and the IK gait), reported as control periods per second.
+//! computed-torque PD and the IK gait), reported as control periods per second,
+//! with logging off and with the MCAP log written to memory.
 
 use std::hint::black_box;
 
@@ -41,6 +42,18 @@ fn bench_walk(c: &mut Criterion) {
             let q0 = gait.initial_pose().unwrap();
             let mut ctl = JointPd::computed_torque(model.clone(), 30.0, 1.0);
             let s = simulate(&model, &opts, &mut gait, &mut ctl, q0, Vector6::zeros(), &mut NullRecorder).unwrap();
+            assert!(s.steps >= 10);
+            s
+        })
+    });
+    g.bench_function("logging_mcap", |b| {
+        b.iter(|| {
+            let mut gait = StepGait::new(&model, params).unwrap();
+            let q0 = gait.initial_pose().unwrap();
+            let mut ctl = JointPd::computed_torque(model.clone(), 30.0, 1.0);
+            let buf = std::io::Cursor::new(Vec::with_capacity(16 << 20));
+            let mut log = icub_sim::log::McapRecorder::new(buf).unwrap();
+            let s = simulate(&model, &opts, &mut gait, &mut ctl, q0, Vector6::zeros(), &mut log).unwrap();
             assert!(s.steps >= 10);
             s
         })

@@ -30,6 +30,8 @@
 
 pub mod error;
 pub mod impact;
+mod ldlt;
+pub mod linearize;
 pub mod model;
 pub mod newton_euler;
 pub mod params;
@@ -39,7 +41,8 @@ pub mod trig;
 
 pub use error::{DynamicsError, ParamError, ParamResult, Result};
 pub use impact::{ImpactInfo, ImpactValidity, relabel};
-pub use model::{Energy, Model};
+pub use linearize::Linearization;
+pub use model::{Energy, Model, Posture};
 pub use params::{JOINT_NAMES, NJ, Params};
 
 pub use nalgebra;

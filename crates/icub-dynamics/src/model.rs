@@ -9,7 +9,7 @@
 
 use std::f64::consts::PI;
 
-use nalgebra::{Cholesky, Matrix2x6, Matrix6, RowVector6, Vector2, Vector6};
+use nalgebra::{Matrix2x6, Matrix6, RowVector6, Vector2, Vector6};
 
 use crate::error::{DynamicsError, ParamResult, Result};
 use crate::params::{NJ, Params};
@@ -38,6 +38,15 @@ impl Energy {
     pub fn total_j(&self) -> f64 {
         self.kinetic_j + self.potential_j
     }
+}
+
+/// Joint positions and whole-robot COM from one evaluation of the trigonometry.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Posture {
+    /// As [`Model::joint_positions`] (m).
+    pub joints: [Vector2<f64>; 6],
+    /// As [`Model::com`] (m).
+    pub com_m: Vector2<f64>,
 }
 
 /// The sagittal single-support model: validated parameters and the
@@ -156,7 +165,7 @@ impl Model {
         self.tree.coriolis_forces(&tr, qd) + self.tree.gravity(&tr) + self.friction(qd)
     }
 
-    /// Forward dynamics `q̈ = M⁻¹ (τ − B q̇ − F − g)` (rad/s^2), by Cholesky.
+    /// Forward dynamics `q̈ = M⁻¹ (τ − B q̇ − F − g)` (rad/s^2), by an `LDLᵀ` solve.
     ///
     /// Fails on a non-finite input (naming it), or if `M(q)` is numerically not positive definite.
     pub fn forward_dynamics(&self, q: &Vector6<f64>, qd: &Vector6<f64>, tau: &Vector6<f64>) -> Result<Vector6<f64>> {
@@ -169,8 +178,8 @@ impl Model {
         let ad = self.tree.abs_rates(qd);
         let (m_abs, h_abs) = self.tree.mass_matrix_and_bias_abs(&tr, &ad);
         let rhs = self.tree.map_inverse_transpose(&(tau - self.friction(qd))) - h_abs - self.tree.gravity_abs(&tr);
-        match Cholesky::new(m_abs + self.armature_abs) {
-            Some(c) => Ok(self.tree.map_inverse(&c.solve(&rhs))),
+        match crate::ldlt::solve_spd(&(m_abs + self.armature_abs), &rhs) {
+            Some(acc_abs) => Ok(self.tree.map_inverse(&acc_abs)),
             None => Err(DynamicsError::MassMatrixNotSpd { input: "q" }),
         }
     }
@@ -205,6 +214,21 @@ impl Model {
             prox[link::SWING_SHANK],
             self.tree.distal_point(&tr, link::SWING_SHANK),
         ]
+    }
+
+    /// [`Model::joint_positions`] and [`Model::com`] together, sharing their trigonometry.
+    pub fn posture(&self, q: &Vector6<f64>) -> Posture {
+        let tr = self.tree.trig(q);
+        let prox = self.tree.proximal_points(&tr);
+        let joints = [
+            prox[link::STANCE_SHANK],
+            prox[link::STANCE_THIGH],
+            prox[link::PELVIS],
+            prox[link::TRUNK],
+            prox[link::SWING_SHANK],
+            self.tree.distal_point(&tr, link::SWING_SHANK),
+        ];
+        Posture { joints, com_m: self.tree.mass_moment(&tr).0 / self.total_mass_kg }
     }
 
     /// CoM positions of the six links (m); link 6's includes the swing foot point mass.

@@ -269,14 +269,8 @@ impl<const N: usize> PlanarTree<N> {
     #[inline]
     pub fn trig(&self, q: &SVector<f64, N>) -> Trig<N> {
         let a = self.map(q) + self.a0;
-        let mut sin = SVector::<f64, N>::zeros();
-        let mut cos = SVector::<f64, N>::zeros();
-        for i in 0..N {
-            let (s, c) = crate::trig::sin_cos(a[i]);
-            sin[i] = s;
-            cos[i] = c;
-        }
-        Trig { a, sin, cos }
+        let (sin, cos) = crate::trig::sin_cos_n(&a.into());
+        Trig { a, sin: SVector::from(sin), cos: SVector::from(cos) }
     }
 
     /// Absolute angular velocities `ȧ = T q̇` (rad/s).
@@ -409,6 +403,35 @@ impl<const N: usize> PlanarTree<N> {
     #[inline]
     pub fn gravity(&self, tr: &Trig<N>) -> SVector<f64, N> {
         self.map_transpose(&self.gravity_abs(tr))
+    }
+
+    /// The diagonal of `∂g_a/∂a` (N m/rad): `g_a,j` depends on `a_j` alone, so
+    /// `∂g_a,j/∂a_j = −g (G_j cos a_j + H_j sin a_j)`, the second derivative of the
+    /// potential `V` along `a_j`. Negative for a link whose mass moment points up
+    /// (an inverted pendulum), positive for a hanging one.
+    #[inline]
+    pub fn gravity_stiffness_abs(&self, tr: &Trig<N>) -> SVector<f64, N> {
+        SVector::<f64, N>::from_fn(|j, _| {
+            -self.gravity_m_s2 * (self.grav_cos[j] * tr.cos[j] + self.grav_sin[j] * tr.sin[j])
+        })
+    }
+
+    /// Joint-space gravity Jacobian `∂g/∂q = Tᵀ diag(∂g_a/∂a) T` (N m/rad), the
+    /// Hessian of the potential: symmetric.
+    pub fn gravity_jacobian(&self, tr: &Trig<N>) -> SMatrix<f64, N, N> {
+        let k = self.gravity_stiffness_abs(tr);
+        let mut kt = self.t;
+        for i in 0..N {
+            let mut row = kt.row_mut(i);
+            row *= k[i];
+        }
+        let mut out = self.t.transpose() * kt;
+        for i in 0..N {
+            for j in 0..i {
+                out[(j, i)] = out[(i, j)];
+            }
+        }
+        out
     }
 
     /// Potential energy `V = g Σ m_k z_k` of the links (J), zero at the origin's height.

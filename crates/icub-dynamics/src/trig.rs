@@ -62,6 +62,40 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
+/// `(sin x_i, cos x_i)` for every entry, branch-free in the common case so the
+/// compiler can run the lanes side by side; entries outside |x| < 1e5 (or NaN)
+/// are redone by [`sin_cos`]'s fallback.
+#[inline]
+pub fn sin_cos_n<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
+    let mut sin = [0.0; N];
+    let mut cos = [0.0; N];
+    let mut odd = false;
+    for i in 0..N {
+        let xi = x[i];
+        let y = xi * TWO_OVER_PI;
+        // Round to nearest through i32 (exact for |x| < 1e5; the rest is fixed below).
+        let ki = (y + 0.5f64.copysign(y)) as i32;
+        let k = ki as f64;
+        let r = (xi - k * PIO2_HI) - k * PIO2_LO;
+        let (s, c) = kernel(r);
+        // Quadrant: odd quadrants swap sin and cos (with a sign), quadrants 2 and 3 negate both.
+        // Selects, not arithmetic blends (s + (c - s) is not exactly c); they compile to blends.
+        let swap = ki & 1 != 0;
+        let sign = if ki & 2 != 0 { -1.0 } else { 1.0 };
+        sin[i] = sign * if swap { c } else { s };
+        cos[i] = sign * if swap { -s } else { c };
+        odd |= !(xi.abs() < 1e5);
+    }
+    if odd {
+        for i in 0..N {
+            if !(x[i].abs() < 1e5) {
+                (sin[i], cos[i]) = x[i].sin_cos();
+            }
+        }
+    }
+    (sin, cos)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -90,6 +124,23 @@ mod tests {
             check(x);
         }
         assert!(worst <= 2.0, "worst error {worst} eps");
+    }
+
+    #[test]
+    fn batched_equals_scalar() {
+        let xs: Vec<f64> = (0..6000).map(|i| -30.0 + i as f64 * 0.01 + 1e-3 * (i % 7) as f64).collect();
+        for chunk in xs.chunks_exact(6) {
+            let a: [f64; 6] = chunk.try_into().unwrap();
+            let (s, c) = sin_cos_n(&a);
+            for i in 0..6 {
+                assert_eq!((s[i], c[i]), sin_cos(a[i]), "x = {}", a[i]);
+            }
+        }
+        let (s, c) = sin_cos_n(&[f64::NAN, 1e6, -2e5, 0.0]);
+        assert!(s[0].is_nan() && c[0].is_nan());
+        assert_eq!((s[1], c[1]), 1e6f64.sin_cos());
+        assert_eq!((s[2], c[2]), (-2e5f64).sin_cos());
+        assert_eq!((s[3], c[3]), (0.0, 1.0));
     }
 
     #[test]

@@ -15,9 +15,22 @@ pub fn rk4_step<const N: usize, E>(
     dt_s: f64,
     mut accel: impl FnMut(&SVector<f64, N>, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
 ) -> Result<(SVector<f64, N>, SVector<f64, N>), E> {
+    let k1a = accel(q, qd)?;
+    rk4_step_from(q, qd, &k1a, dt_s, accel)
+}
+
+/// [`rk4_step`] with its first stage `q̈(q, q̇)` already known (the simulator
+/// has it from the contact checks of the same instant).
+#[inline]
+pub fn rk4_step_from<const N: usize, E>(
+    q: &SVector<f64, N>,
+    qd: &SVector<f64, N>,
+    k1a: &SVector<f64, N>,
+    dt_s: f64,
+    mut accel: impl FnMut(&SVector<f64, N>, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+) -> Result<(SVector<f64, N>, SVector<f64, N>), E> {
     let h = dt_s;
     let k1v = *qd;
-    let k1a = accel(q, qd)?;
     let q2 = q + 0.5 * h * k1v;
     let v2 = qd + 0.5 * h * k1a;
     let k2a = accel(&q2, &v2)?;

@@ -5,6 +5,7 @@
 //! Data flow: parameters → [`icub_dynamics::Model`] → a [`controller::Controller`]
 //! tracking a [`reference::Reference`] → [`sim::simulate`] → a [`record::Recorder`].
 
+pub mod balance;
 pub mod controller;
 pub mod gait;
 pub mod integrator;

@@ -21,7 +21,7 @@ use icub_dynamics::nalgebra::{Vector2, Vector6};
 use icub_dynamics::{ImpactValidity, Model};
 
 use crate::controller::{Controller, Measurement};
-use crate::integrator::{rk4_step, semi_implicit_euler_step};
+use crate::integrator::{rk4_step, rk4_step_from, semi_implicit_euler_step};
 use crate::record::{ImpactEvent, Outcome, Recorder, Sample, Summary};
 use crate::reference::Reference;
 
@@ -207,7 +207,8 @@ pub fn simulate(
         } else {
             (Vector2::zeros(), None)
         };
-        let com = model.com(&x.q);
+        let posture = model.posture(&x.q);
+        let com = posture.com_m;
         let sample = Sample {
             t_s: t,
             step,
@@ -235,18 +236,22 @@ pub fn simulate(
                 break;
             }
         }
-        if let Some(reason) = fallen(model, &x.q, com, options, ground_z) {
+        if let Some(reason) = fallen(&posture, options, ground_z) {
             outcome = Some(Outcome::Fell { reason });
             break;
         }
 
-        // Integrate one control period under the held torque.
+        // Integrate one control period under the held torque. The first substep
+        // reuses this instant's q̈ and swing-ankle position; later ones carry the last end position.
+        let mut first_stage = Some(qdd);
+        let mut swing_start = posture.joints[5];
         for _ in 0..options.substeps {
-            match advance(model, options, &x, &tau, h) {
+            match advance(model, options, &x, &tau, h, first_stage.take(), swing_start) {
                 Err(Stop::Diverged) => outcome = Some(Outcome::Diverged),
                 Err(Stop::Fell(reason)) => outcome = Some(Outcome::Fell { reason }),
-                Ok(Advance::Free(next)) => {
+                Ok(Advance::Free(next, swing_end)) => {
                     x = next;
+                    swing_start = swing_end;
                     t_step += h;
                 }
                 Ok(Advance::Impact(imp)) => {
@@ -293,10 +298,11 @@ pub fn simulate(
                     x = plus;
                     t_step = 0.0;
                     if rest > 0.0 {
-                        match integrate(model, options.integrator, &x, &tau, rest) {
+                        match integrate(model, options.integrator, &x, &tau, rest, None) {
                             Some(next) => x = next,
                             None => outcome = Some(Outcome::Diverged),
                         }
+                        swing_start = model.swing_ankle(&x.q);
                         t_step = rest;
                     }
                     if options.max_steps > 0 && step >= options.max_steps {
@@ -362,13 +368,14 @@ fn contact_outcome(grf: Vector2<f64>, cop: Option<f64>, sole: (f64, f64), mu: f6
 
 /// A fall: COM too low, or a joint below the ground plane (the sole level).
 /// Pinned runs have no ground and cannot fall.
-fn fallen(model: &Model, q: &Vector6<f64>, com: Vector2<f64>, o: &SimOptions, ground_z: f64) -> Option<String> {
+fn fallen(posture: &icub_dynamics::Posture, o: &SimOptions, ground_z: f64) -> Option<String> {
+    let com = posture.com_m;
     if o.ground {
         if com.y < o.min_com_height_m {
             return Some(format!("COM height {:.4} m below {:.4} m", com.y, o.min_com_height_m));
         }
         const NAMES: [&str; 6] = ["stance ankle", "stance knee", "hip", "waist", "swing knee", "swing ankle"];
-        let joints = model.joint_positions(q);
+        let joints = &posture.joints;
         for (p, name) in joints.iter().zip(NAMES) {
             if p.y < ground_z - 1e-9 {
                 return Some(format!("{name} at height {:.4} m, below the ground", p.y));
@@ -386,7 +393,8 @@ fn fallen(model: &Model, q: &Vector6<f64>, com: Vector2<f64>, o: &SimOptions, gr
 pub const SWING_PENETRATION_M: f64 = 1e-6;
 
 enum Advance {
-    Free(Plant),
+    /// The state after the substep and its swing-ankle position.
+    Free(Plant, Vector2<f64>),
     Impact(Box<ImpactStep>),
 }
 
@@ -397,11 +405,24 @@ struct ImpactStep {
     frac: f64,
 }
 
-fn integrate(model: &Model, integrator: Integrator, x: &Plant, tau: &Vector6<f64>, h: f64) -> Option<Plant> {
+/// One integration step of length `h`; `first_stage` is `q̈` at `x` when already known.
+fn integrate(
+    model: &Model,
+    integrator: Integrator,
+    x: &Plant,
+    tau: &Vector6<f64>,
+    h: f64,
+    first_stage: Option<Vector6<f64>>,
+) -> Option<Plant> {
     let f = |q: &Vector6<f64>, qd: &Vector6<f64>| model.forward_dynamics(q, qd, tau);
-    let r = match integrator {
-        Integrator::Rk4 => rk4_step(&x.q, &x.qd, h, f),
-        Integrator::SemiImplicitEuler => semi_implicit_euler_step(&x.q, &x.qd, h, f),
+    let r = match (integrator, first_stage) {
+        (Integrator::Rk4, Some(k1)) => rk4_step_from(&x.q, &x.qd, &k1, h, f),
+        (Integrator::Rk4, None) => rk4_step(&x.q, &x.qd, h, f),
+        (Integrator::SemiImplicitEuler, Some(a)) => {
+            let qd = x.qd + h * a;
+            Ok((x.q + h * qd, qd))
+        }
+        (Integrator::SemiImplicitEuler, None) => semi_implicit_euler_step(&x.q, &x.qd, h, f),
     };
     match r {
         Ok((q, qd)) if q.iter().chain(qd.iter()).all(|v| v.is_finite()) => Some(Plant { q, qd }),
@@ -409,23 +430,31 @@ fn integrate(model: &Model, integrator: Integrator, x: &Plant, tau: &Vector6<f64
     }
 }
 
-/// Integrates one substep, stopping at the switching surface if it is crossed.
-fn advance(model: &Model, o: &SimOptions, x0: &Plant, tau: &Vector6<f64>, h: f64) -> Result<Advance, Stop> {
-    let x1 = integrate(model, o.integrator, x0, tau, h).ok_or(Stop::Diverged)?;
-    if !o.ground {
-        return Ok(Advance::Free(x1));
-    }
-    let p0 = model.swing_ankle(&x0.q);
+/// Integrates one substep from `x0` (swing ankle at `p0`), stopping at the switching
+/// surface if it is crossed.
+fn advance(
+    model: &Model,
+    o: &SimOptions,
+    x0: &Plant,
+    tau: &Vector6<f64>,
+    h: f64,
+    first_stage: Option<Vector6<f64>>,
+    p0: Vector2<f64>,
+) -> Result<Advance, Stop> {
+    let x1 = integrate(model, o.integrator, x0, tau, h, first_stage).ok_or(Stop::Diverged)?;
     let p1 = model.swing_ankle(&x1.q);
+    if !o.ground {
+        return Ok(Advance::Free(x1, p1));
+    }
     match guard(p0, p1) {
-        Guard::Clear => Ok(Advance::Free(x1)),
+        Guard::Clear => Ok(Advance::Free(x1, p1)),
         Guard::BehindStance => Err(Stop::Fell(format!(
             "swing ankle reached the ground at x = {:.4} m, not in front of the stance ankle",
             p1.x
         ))),
         Guard::Touchdown => {
-            let frac = locate_touchdown(model, o, x0, tau, h, p0.y, p1.y)?;
-            let minus = integrate(model, o.integrator, x0, tau, frac * h).ok_or(Stop::Diverged)?;
+            let frac = locate_touchdown(model, o, x0, tau, h, p0.y, p1.y, first_stage)?;
+            let minus = integrate(model, o.integrator, x0, tau, frac * h, first_stage).ok_or(Stop::Diverged)?;
             let (q_plus, qd_plus, info) = model.impact(&minus.q, &minus.qd).map_err(|_| Stop::Diverged)?;
             Ok(Advance::Impact(Box::new(ImpactStep { minus, plus: Plant { q: q_plus, qd: qd_plus }, info, frac })))
         }
@@ -468,6 +497,7 @@ fn locate_touchdown(
     h: f64,
     z0: f64,
     z1: f64,
+    first_stage: Option<Vector6<f64>>,
 ) -> Result<f64, Stop> {
     let (mut a, mut b, mut za, mut zb) = (0.0, 1.0, z0, z1);
     if zb == 0.0 {
@@ -481,7 +511,7 @@ fn locate_touchdown(
         }
         let c = (a * zb - b * za) / (zb - za);
         let c = if c.is_finite() && c > a && c < b { c } else { 0.5 * (a + b) };
-        let xc = integrate(model, o.integrator, x0, tau, c * h).ok_or(Stop::Diverged)?;
+        let xc = integrate(model, o.integrator, x0, tau, c * h, first_stage).ok_or(Stop::Diverged)?;
         let zc = model.swing_ankle(&xc.q).y;
         if zc > 0.0 {
             a = c;

@@ -1,5 +1,7 @@
 //! Gaits: joint-space references the simulator tracks.
 
+pub mod static_gait;
 pub mod step;
 
+pub use static_gait::{Interpolation, StaticGait, StaticGaitParams, Timing};
 pub use step::{StepGait, StepParams};
