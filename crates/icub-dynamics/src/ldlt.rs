@@ -18,7 +18,7 @@ pub fn solve_spd<const N: usize>(m: &SMatrix<f64, N, N>, b: &SVector<f64, N>) ->
         for k in 0..j {
             dj -= l[j][k] * l[j][k] * d[k];
         }
-        if !(dj > 0.0 && dj.is_finite()) {
+        if dj.is_nan() || dj <= 0.0 || dj.is_infinite() {
             return None;
         }
         d[j] = dj;

@@ -84,11 +84,11 @@ pub fn sin_cos_n<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
         let sign = if ki & 2 != 0 { -1.0 } else { 1.0 };
         sin[i] = sign * if swap { c } else { s };
         cos[i] = sign * if swap { -s } else { c };
-        odd |= !(xi.abs() < 1e5);
+        odd |= xi.is_nan() || xi.abs() >= 1e5;
     }
     if odd {
         for i in 0..N {
-            if !(x[i].abs() < 1e5) {
+            if x[i].is_nan() || x[i].abs() >= 1e5 {
                 (sin[i], cos[i]) = x[i].sin_cos();
             }
         }
