@@ -453,7 +453,7 @@ fn advance(
             p1.x
         ))),
         Guard::Touchdown => {
-            let frac = locate_touchdown(model, o, x0, tau, h, p0.y, p1.y, first_stage)?;
+            let frac = locate_touchdown(model, o, x0, tau, h, (p0.y, p1.y), first_stage)?;
             let minus = integrate(model, o.integrator, x0, tau, frac * h, first_stage).ok_or(Stop::Diverged)?;
             let (q_plus, qd_plus, info) = model.impact(&minus.q, &minus.qd).map_err(|_| Stop::Diverged)?;
             Ok(Advance::Impact(Box::new(ImpactStep { minus, plus: Plant { q: q_plus, qd: qd_plus }, info, frac })))
@@ -495,8 +495,7 @@ fn locate_touchdown(
     x0: &Plant,
     tau: &Vector6<f64>,
     h: f64,
-    z0: f64,
-    z1: f64,
+    (z0, z1): (f64, f64),
     first_stage: Option<Vector6<f64>>,
 ) -> Result<f64, Stop> {
     let (mut a, mut b, mut za, mut zb) = (0.0, 1.0, z0, z1);
