@@ -1,12 +1,19 @@
 #!/usr/bin/env bash
 # Everything CI runs, from a fresh machine with only the Rust toolchain and python3:
-# formatting, every Rust test, the benchmarks' build, then the Python package
-# built into .venv and its pytest suite (with the Pinocchio cross-check).
+# formatting, clippy and rustdoc with warnings as errors, every Rust test, the
+# benchmarks' build, then the Python package built into .venv and its pytest
+# suite (with the Pinocchio, scipy and python-control cross-checks).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 echo "== cargo fmt --check"
 cargo fmt --all -- --check
+
+echo "== clippy -D warnings"
+cargo clippy --release --workspace --all-targets -- -D warnings
+
+echo "== rustdoc -D warnings"
+RUSTDOCFLAGS="-D warnings" cargo doc --release --workspace --no-deps --exclude icub-walk-py
 
 echo "== Rust tests (release: shares the optimised dependency builds with maturin)"
 cargo test --release --workspace --exclude icub-walk-py
