@@ -147,3 +147,40 @@ fn bad_options_and_states_are_errors() {
     let e = simulate(&model, &SimOptions::default(), &mut r, &mut c, q, Vector6::zeros(), &mut icub_sim::NullRecorder);
     assert!(e.unwrap_err().to_string().contains("q0"));
 }
+
+/// Friction too low for the stance foot's tangential force: the run stops as slipped.
+#[test]
+fn low_friction_slips() {
+    let (s, _) = walk(SimOptions { duration_s: 2.0, friction_coefficient: 0.005, ..SimOptions::default() });
+    assert!(matches!(s.outcome, Outcome::Slipped { .. }), "{}", s.outcome);
+}
+
+/// The touchdown impulse of this gait leans about 0.26 of its normal part (x/z):
+/// inside a μ = 0.8 cone, outside a μ = 0.2 cone, where the landing foot would slip.
+#[test]
+fn touchdown_outside_the_friction_cone_is_an_invalid_impact() {
+    let (s, rec) = walk(SimOptions { duration_s: 2.0, friction_coefficient: 0.2, ..SimOptions::default() });
+    assert_eq!(s.outcome, Outcome::ImpactInvalid { validity: ImpactValidity::Slips }, "{}", s.outcome);
+    let e = rec.impacts.last().unwrap();
+    assert!(e.impulse_ns.x.abs() > 0.2 * e.impulse_ns.y);
+    assert_eq!(s.steps, 0, "the invalid touchdown does not count as a step");
+}
+
+/// A controller that returns NaN ends the run as diverged, with the log intact.
+#[test]
+fn non_finite_torque_is_divergence() {
+    struct Broken;
+    impl icub_sim::Controller for Broken {
+        fn update(&mut self, t: f64, _: &icub_sim::Measurement, _: &icub_sim::RefSample) -> Vector6<f64> {
+            if t > 0.5 { Vector6::repeat(f64::NAN) } else { Vector6::zeros() }
+        }
+    }
+    let model = Model::icub();
+    let mut r = HoldPose(Vector6::zeros());
+    let opts = SimOptions { duration_s: 2.0, ground: false, ..SimOptions::default() };
+    let mut rec = MemoryRecorder::default();
+    let s = simulate(&model, &opts, &mut r, &mut Broken, Vector6::zeros(), Vector6::zeros(), &mut rec).unwrap();
+    assert_eq!(s.outcome, Outcome::Diverged);
+    assert!(s.peak_torque_nm.iter().all(|v| v.is_finite()), "peaks stay finite: {}", s.peak_torque_nm);
+    assert!((s.duration_s - 0.501).abs() < 2e-3, "stopped at {}", s.duration_s);
+}
