@@ -10,7 +10,7 @@
 //!
 //! Outputs: fresh, writeable, C-ordered float64 ndarrays.
 
-use icub_dynamics::nalgebra::{Matrix6, Vector2, Vector6};
+use icub_dynamics::nalgebra::{Matrix6, SMatrix, Vector2, Vector6};
 use numpy::prelude::*;
 use numpy::{PyArray1, PyArray2, PyArrayDyn, PyUntypedArray};
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
@@ -202,6 +202,14 @@ fn out_matrix<'py>(
 /// A `Matrix6` as a new C-ordered `(6, 6)` float64 array (`out[i, j] = m[(i, j)]`).
 pub fn out_mat6<'py>(py: Python<'py>, m: &Matrix6<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
     out_matrix(py, 6, 6, |i, j| m[(i, j)])
+}
+
+/// A fixed-size matrix as a new C-ordered `(R, C)` float64 array (`out[i, j] = m[(i, j)]`).
+pub fn out_smatrix<'py, const R: usize, const C: usize>(
+    py: Python<'py>,
+    m: &SMatrix<f64, R, C>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    out_matrix(py, R, C, |i, j| m[(i, j)])
 }
 
 /// Planar points as a new `(k, 2)` float64 array, one `[x, z]` row per point.

@@ -262,6 +262,25 @@ impl Model {
         Ok((out_vec6(py, &q_plus), out_vec6(py, &qd_plus), out_vec2(py, &info.impulse_ns)))
     }
 
+    /// Continuous-time linearisation about the pose ``q0`` at rest (report eq. 189).
+    ///
+    /// ``q0``: joint angles, shape (6,), rad. Returns ``(A, B)``, shapes (12, 12) and
+    /// (12, 6), for ``x = (q - q0, qd)`` (rad, rad/s) and ``u = tau - g(q0)`` (N m):
+    /// ``A = [[0, I], [-M^-1 dg/dq, -M^-1 dF/dqd]]``, ``B = [[0], [M^-1]]``, with the
+    /// armature inside ``M`` and friction slopes at rest (unsmoothed Coulomb friction
+    /// has none and is left out). The holding torque is ``Model.gravity(q0)``.
+    /// Raises ``icub_walk.DynamicsError`` if ``M(q0)`` is numerically not positive definite.
+    #[allow(clippy::type_complexity)]
+    fn linearize<'py>(
+        &self,
+        py: Python<'py>,
+        q0: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
+        let q0 = vec6(q0, "q0")?;
+        let lin = self.inner.linearize(&q0).map_err(|e| errors::dynamics_error(py, &e))?;
+        Ok((conv::out_smatrix(py, &lin.a)?, conv::out_smatrix(py, &lin.b)?))
+    }
+
     fn __repr__(&self) -> String {
         let p = self.inner.params();
         let armature = p.joints.armature_kgm2.iter().any(|&a| a != 0.0);

@@ -227,3 +227,51 @@ def test_impact_relabels_and_stops_the_landing_foot(model):
     assert ke_after <= ke_before
     with pytest.raises(ValueError, match="qd"):
         model.impact(q, np.full(6, np.nan))
+
+
+def _fd_linearization(model, q0, h=1e-5):
+    """Central differences of the nonlinear dynamics x' = (qd, forward_dynamics) about
+    (q0, 0) with tau = g(q0): the (A, B) of report eq. 189 by another route."""
+    tau0 = model.gravity(q0)
+
+    def f(x, u):
+        return np.concatenate([x[6:], model.forward_dynamics(q0 + x[:6], x[6:], tau0 + u)])
+
+    a = np.zeros((12, 12))
+    b = np.zeros((12, 6))
+    for j in range(12):
+        e = np.zeros(12)
+        e[j] = h
+        a[:, j] = (f(e, np.zeros(6)) - f(-e, np.zeros(6))) / (2 * h)
+    for j in range(6):
+        e = np.zeros(6)
+        e[j] = h
+        b[:, j] = (f(np.zeros(12), e) - f(np.zeros(12), -e)) / (2 * h)
+    return a, b
+
+
+@pytest.mark.parametrize("armature", [False, True])
+def test_linearize_matches_finite_differences(rng, armature):
+    model = iw.Model(armature=armature)
+    for q0, _, _ in random_states(model, rng, 10):
+        a, b = model.linearize(q0)
+        _check(a, (12, 12))
+        _check(b, (12, 6))
+        a_fd, b_fd = _fd_linearization(model, q0)
+        np.testing.assert_array_equal(a[:6, :6], 0.0)
+        np.testing.assert_array_equal(a[:6, 6:], np.eye(6))
+        np.testing.assert_array_equal(a[6:, 6:], 0.0)  # no friction: no damping at rest
+        np.testing.assert_array_equal(b[:6], 0.0)
+        for got, want in [(a[6:, :6], a_fd[6:, :6]), (b[6:], b_fd[6:])]:
+            assert np.abs(got - want).max() <= 1e-6 * np.abs(want).max()
+        np.testing.assert_allclose(b[6:] @ model.mass_matrix(q0), np.eye(6), atol=1e-12)
+
+
+def test_linearize_upright_is_unstable(model):
+    a, _ = model.linearize(np.zeros(6))
+    ev = np.linalg.eigvals(a)
+    real = ev[np.abs(ev.imag) < 1e-9].real
+    assert real.size == 8 and real.max() > 1.0  # stance leg, pelvis, trunk: inverted pendulums
+    assert np.sum(np.abs(ev.imag) >= 1e-9) == 4  # the hanging swing leg oscillates
+    with pytest.raises(ValueError, match="q0"):
+        model.linearize(np.zeros(5))

@@ -62,3 +62,7 @@ class Model:
         self, q: ArrayLike, qd: ArrayLike
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         """(q_plus (6,), qd_plus (6,), impulse [x, z] (2,) N s), relabelled."""
+    def linearize(
+        self, q0: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """(A (12, 12), B (12, 6)) about q0 (6,) at rest; x = (q - q0, qd), u = tau - g(q0)."""

@@ -12,6 +12,13 @@
 //! reference is C2; the linear one has piecewise-constant velocity (C0). `q̇`
 //! and `q̈` are the analytic derivatives of the interpolant.
 //!
+//! **Transcription.** [`TABLE1_RAD`] is Table 1 as printed. Set points 5 and 6
+//! are 2/3 and 1/3 of set point 4, and 8 and 9 are 1/3 and 2/3 of set point 10,
+//! to the table's 4-decimal rounding (tested), which supports those rows. Two
+//! entries break a smooth trend but are kept as printed: the stance knee of
+//! set point 11 (−0.0006, between −0.0122 and −0.0109), and the swing hip of
+//! set points 2 and 3 (both −0.1162).
+//!
 //! **Timing.** Table 2 as printed, with its one erratum (SPEC section 3): the
 //! 10-11 transition reads "70.18" and the stated total of 12.57 s makes it
 //! 0.18 s. The fast static gait (section 8.4) takes 0.1 s per transition, 1.2 s
@@ -411,6 +418,19 @@ mod tests {
         assert!(StaticGait::new(&model, bad).unwrap_err().to_string().contains("timing"));
         let bad = StaticGaitParams { clearance_rad: -0.1, ..Default::default() };
         assert!(StaticGait::new(&model, bad).unwrap_err().to_string().contains("clearance_rad"));
+    }
+
+    /// A check of the transcription: set points 5 and 6 are 2/3 and 1/3 of set
+    /// point 4, and 8 and 9 are 1/3 and 2/3 of set point 10 (the walk is linear
+    /// in joint space into and out of set point 7), to the table's rounding.
+    #[test]
+    fn table1_is_self_consistent() {
+        let t = table1();
+        for (row, base, frac) in [(4, 3, 2.0 / 3.0), (5, 3, 1.0 / 3.0), (7, 9, 1.0 / 3.0), (8, 9, 2.0 / 3.0)] {
+            let err = (t[row] - frac * t[base]).amax();
+            assert!(err <= 0.5e-4 + 1e-12, "set point {} vs {frac:.3} x set point {}: {err}", row + 1, base + 1);
+        }
+        assert_eq!(t[6], Vector6::zeros());
     }
 
     #[test]
