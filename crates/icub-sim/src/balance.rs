@@ -54,14 +54,16 @@ pub fn static_balance(model: &Model, q: &Vector6<f64>, com: ComModel) -> StaticB
         ComModel::PointFeet => model.com(q),
         ComModel::FootOffsets => model.com_with_foot_offsets(q),
     };
+    let (margin_m, nearer_edge) = margin(model, cog_m.x);
+    StaticBalance { cog_m, margin_m, nearer_edge }
+}
+
+/// The margin of a COG projection `cog_x_m` (forward of the stance ankle, m) and its nearer sole edge.
+pub fn margin(model: &Model, cog_x_m: f64) -> (f64, SoleEdge) {
     let foot = &model.params().foot;
-    let to_heel = cog_m.x + foot.sole_back_m;
-    let to_toe = foot.sole_front_m - cog_m.x;
-    if to_heel <= to_toe {
-        StaticBalance { cog_m, margin_m: to_heel, nearer_edge: SoleEdge::Heel }
-    } else {
-        StaticBalance { cog_m, margin_m: to_toe, nearer_edge: SoleEdge::Toe }
-    }
+    let to_heel = cog_x_m + foot.sole_back_m;
+    let to_toe = foot.sole_front_m - cog_x_m;
+    if to_heel <= to_toe { (to_heel, SoleEdge::Heel) } else { (to_toe, SoleEdge::Toe) }
 }
 
 /// The smallest static-balance margin along a reference.

@@ -121,6 +121,12 @@ pub struct Summary {
     pub impacts: Vec<ImpactEvent>,
     /// RMS of `q_ref − q` per joint over all samples (rad).
     pub rms_error_rad: Vector6<f64>,
+    /// Largest |q_ref − q| per joint over all samples (rad).
+    pub max_error_rad: Vector6<f64>,
+    /// Smallest static-balance margin over the samples (m; [`crate::balance`],
+    /// foot CoM offsets included), positive with the COG projection inside the
+    /// stance sole; `None` in pinned runs (no ground, no support foot).
+    pub min_balance_margin_m: Option<f64>,
     /// Largest |commanded torque| per joint, before saturation (N m).
     pub peak_torque_nm: Vector6<f64>,
     pub torque_limit_nm: [Option<f64>; 6],

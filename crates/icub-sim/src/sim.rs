@@ -164,6 +164,11 @@ pub fn simulate(
     let mut stance_x = 0.0;
     let mut impacts = Vec::new();
     let mut sq_err = Vector6::zeros();
+    let mut max_err = Vector6::<f64>::zeros();
+    let mut min_margin: Option<f64> = None;
+    // Both feet's CoMs at their true offsets shift the whole-robot COG by this (m).
+    let foot = &model.params().foot;
+    let feet_offset_x = 2.0 * foot.mass_kg * foot.com_forward_m / model.total_mass_kg();
     let mut peak = Vector6::zeros();
     let mut saturated_samples = [0usize; 6];
     let mut samples = 0usize;
@@ -228,6 +233,11 @@ pub fn simulate(
         samples += 1;
         let e = r.q - x.q;
         sq_err += e.component_mul(&e);
+        max_err = max_err.zip_map(&e, |m, v| m.max(v.abs()));
+        if options.ground {
+            let (m, _) = crate::balance::margin(model, com.x + feet_offset_x);
+            min_margin = Some(min_margin.map_or(m, |old: f64| old.min(m)));
+        }
 
         // Contact and posture checks at the sampling instant.
         if options.ground {
@@ -325,6 +335,8 @@ pub fn simulate(
         steps: step,
         impacts,
         rms_error_rad: (sq_err / n).map(f64::sqrt),
+        max_error_rad: max_err,
+        min_balance_margin_m: min_margin,
         peak_torque_nm: peak,
         torque_limit_nm: limits,
         saturated_samples,

@@ -55,18 +55,22 @@ pub fn run_summary(name: &str, s: &Summary, wall_s: f64) -> String {
         s.duration_s / wall_s.max(1e-9)
     );
     let _ = writeln!(out, "steps: {}   distance: {:.3} m", s.steps, s.distance_m);
+    if let Some(m) = s.min_balance_margin_m {
+        let verdict = if m > 0.0 { "COG stayed over the sole" } else { "COG left the sole" };
+        let _ = writeln!(out, "minimum static-balance margin: {:.1} mm ({verdict})", m * 1000.0);
+    }
     let _ = writeln!(
         out,
-        "\n{:<14} {:>12} {:>12} {:>10} {:>10}",
-        "joint", "RMS err rad", "peak |τ| Nm", "limit Nm", "saturated"
+        "\n{:<14} {:>12} {:>12} {:>12} {:>10} {:>10}",
+        "joint", "RMS err rad", "max err rad", "peak |τ| Nm", "limit Nm", "saturated"
     );
     let mut over = Vec::new();
     for (i, joint) in JOINT_NAMES.iter().enumerate() {
         let limit = s.torque_limit_nm[i].map_or("none".to_string(), |l| format!("{l:.1}"));
         let _ = writeln!(
             out,
-            "{:<14} {:>12.3e} {:>12.2} {:>10} {:>10}",
-            joint, s.rms_error_rad[i], s.peak_torque_nm[i], limit, s.saturated_samples[i]
+            "{:<14} {:>12.3e} {:>12.3e} {:>12.2} {:>10} {:>10}",
+            joint, s.rms_error_rad[i], s.max_error_rad[i], s.peak_torque_nm[i], limit, s.saturated_samples[i]
         );
         if s.saturated_samples[i] > 0 {
             over.push(*joint);

@@ -237,6 +237,9 @@ pub struct SummaryMsg {
     pub samples: usize,
     pub distance_m: f64,
     pub rms_error_rad: [f64; 6],
+    pub max_error_rad: [f64; 6],
+    /// `null` in pinned runs.
+    pub min_balance_margin_m: Option<f64>,
     /// `null` where the peak was not finite (a diverging command).
     #[serde(deserialize_with = "nullable_f64s")]
     pub peak_torque_nm: [f64; 6],
@@ -447,6 +450,8 @@ impl SummaryMsg {
             samples: s.samples,
             distance_m: s.distance_m,
             rms_error_rad: arr(&s.rms_error_rad),
+            max_error_rad: arr(&s.max_error_rad),
+            min_balance_margin_m: s.min_balance_margin_m,
             peak_torque_nm: arr(&s.peak_torque_nm),
             torque_limit_nm: s.torque_limit_nm,
             over_limit,
@@ -463,6 +468,8 @@ impl SummaryMsg {
             steps: self.steps,
             impacts,
             rms_error_rad: Vector6::from(self.rms_error_rad),
+            max_error_rad: Vector6::from(self.max_error_rad),
+            min_balance_margin_m: self.min_balance_margin_m,
             peak_torque_nm: Vector6::from(self.peak_torque_nm),
             torque_limit_nm: self.torque_limit_nm,
             saturated_samples: self.saturated_samples,
@@ -661,6 +668,10 @@ pub fn schema(topic: &str) -> Option<serde_json::Value> {
                     "samples": int("control samples recorded"),
                     "distance_m": num("world x of the stance ankle at the end: distance walked (m)"),
                     "rms_error_rad": six("RMS of q_ref - q over all samples (rad)"),
+                    "max_error_rad": six("largest |q_ref - q| over all samples (rad)"),
+                    "min_balance_margin_m": opt_num(
+                        "smallest static-balance margin, COG projection to the nearer sole edge (m); null if pinned",
+                    ),
                     "peak_torque_nm": six_of(
                         json!({"type": ["number", "null"]}),
                         "largest |commanded torque| before saturation (N m); null if not finite",
@@ -691,6 +702,8 @@ pub fn schema(topic: &str) -> Option<serde_json::Value> {
                     "samples",
                     "distance_m",
                     "rms_error_rad",
+                    "max_error_rad",
+                    "min_balance_margin_m",
                     "peak_torque_nm",
                     "torque_limit_nm",
                     "over_limit",
