@@ -10,6 +10,7 @@ pub mod controller;
 pub mod gait;
 pub mod integrator;
 pub mod log;
+pub mod lqr;
 pub mod record;
 pub mod reference;
 pub mod scenario;

@@ -8,14 +8,17 @@ use icub_dynamics::{Model, Params, nalgebra::Vector6};
 use serde::{Deserialize, Serialize};
 
 use crate::controller::{Controller, Feedforward, JointPd};
-use crate::gait::{StepGait, StepParams};
+use crate::gait::{StaticGait, StaticGaitParams, StepGait, StepParams};
+use crate::lqr::{LqrController, LqrParams};
 use crate::record::{Recorder, Summary};
 use crate::reference::{HoldPose, Reference};
 use crate::sim::{SimError, SimOptions, simulate};
 
 /// The built-in scenarios: (name, TOML text). The first is the default.
-pub const BUILTIN: [(&str, &str); 4] = [
+pub const BUILTIN: [(&str, &str); 6] = [
     ("walk_pd", include_str!("../scenarios/walk_pd.toml")),
+    ("static_walk_lqr", include_str!("../scenarios/static_walk_lqr.toml")),
+    ("static_step_lqr", include_str!("../scenarios/static_step_lqr.toml")),
     ("walk_fast", include_str!("../scenarios/walk_fast.toml")),
     ("walk_tipping", include_str!("../scenarios/walk_tipping.toml")),
     ("hold_pinned", include_str!("../scenarios/hold_pinned.toml")),
@@ -70,6 +73,8 @@ impl Default for ModelSpec {
 pub enum GaitSpec {
     /// The IK step generator ([`StepGait`]).
     Step(StepParams),
+    /// The report's static gait, Table 1 and 2 ([`StaticGait`]).
+    Static(StaticGaitParams),
     /// Hold a constant pose (rad).
     Hold { q_rad: [f64; 6] },
 }
@@ -82,6 +87,8 @@ pub enum ControllerSpec {
     ComputedTorque { wn_rad_s: f64, zeta: f64 },
     /// PD plus gravity compensation, gains per joint (N m/rad, N m s/rad).
     PdGravity { kp: [f64; 6], kd: [f64; 6] },
+    /// Report section 7: reduced-order observer + LQR with integral action ([`LqrController`]).
+    Lqr(LqrParams),
 }
 
 /// The initial state; by default the gait's starting pose at rest.
@@ -103,6 +110,8 @@ pub enum ScenarioError {
     Io { path: String, message: String },
     #[error("scenario `{scenario}`: parameters: {source}")]
     Params { scenario: String, source: icub_dynamics::ParamError },
+    #[error("scenario `{scenario}`: controller: {source}")]
+    Design { scenario: String, source: crate::lqr::LqrDesignError },
     #[error("scenario `{scenario}`: gait: {source}")]
     Gait { scenario: String, source: crate::reference::GaitError },
     #[error("scenario `{scenario}`: `{field}` = {value} is invalid ({expected})")]
@@ -170,6 +179,11 @@ impl Scenario {
                 let q0 = g.initial_pose().map_err(gait_err)?;
                 (Box::new(g), q0)
             }
+            GaitSpec::Static(p) => {
+                let g = StaticGait::new(&model, p.clone()).map_err(gait_err)?;
+                let q0 = g.initial_pose();
+                (Box::new(g), q0)
+            }
             GaitSpec::Hold { q_rad } => (Box::new(HoldPose(Vector6::from(*q_rad))), Vector6::from(*q_rad)),
         };
         let mut controller: Box<dyn Controller> = match &self.controller {
@@ -186,6 +200,10 @@ impl Scenario {
                 }
                 Box::new(JointPd::new(model.clone(), Vector6::from(*kp), Vector6::from(*kd), Feedforward::Gravity))
             }
+            ControllerSpec::Lqr(p) => Box::new(
+                LqrController::design(&model, p, self.sim.dt_control_s)
+                    .map_err(|source| ScenarioError::Design { scenario: self.name.clone(), source })?,
+            ),
         };
         let q0 = self.initial.q0.map_or(start, Vector6::from);
         let qd0 = self.initial.qd0.map_or(Vector6::zeros(), Vector6::from);

@@ -193,6 +193,7 @@ pub fn simulate(
         };
         let cmd = controller.update(t, &Measurement { q: x.q, qd: x.qd }, &r);
         let (mut tau, saturated) = saturate(&cmd, &limits, options.saturate_torques);
+        controller.applied(&tau);
         for i in 0..6 {
             // f64::max ignores a NaN command, which ends the run as diverged just below.
             peak[i] = f64::max(peak[i], cmd[i].abs());
@@ -289,7 +290,8 @@ pub fn simulate(
                     }
                     stance_x += info.step_m.x;
                     step += 1;
-                    controller.on_impact();
+                    controller
+                        .on_impact(&Measurement { q: minus.q, qd: minus.qd }, &Measurement { q: plus.q, qd: plus.qd });
                     let r = match reference
                         .begin_step(model, step, &plus.q, &plus.qd)
                         .and_then(|_| reference.sample(0.0))
