@@ -45,6 +45,8 @@ pub struct LqrParams {
     /// Observer eigenvalue: `F = observer_pole · I` (report: 0.9).
     pub observer_pole: f64,
     pub feedforward: LqrFeedforward,
+    /// First-order reference prefilter time constant per joint (s); 0 = none (default).
+    pub prefilter_tau_s: [f64; 6],
 }
 
 impl Default for LqrParams {
@@ -57,6 +59,7 @@ impl Default for LqrParams {
             r: [1.0; 6],
             observer_pole: 0.9,
             feedforward: LqrFeedforward::Gravity,
+            prefilter_tau_s: [0.0; 6],
         }
     }
 }
@@ -108,6 +111,9 @@ impl LqrController {
         let f = DMatrix::identity(6, 6) * p.observer_pole;
         let observer = reduced_observer(&phi, &gamma, 6, &f)?;
         let mut inner = IntegralLqrController::<6, 6>::new(&lqr, &observer)?;
+        if p.prefilter_tau_s.iter().any(|&t| t != 0.0) {
+            inner = inner.with_prefilter(&Vector6::from(p.prefilter_tau_s), dt_s)?;
+        }
         inner.set_operating_point(&q0);
         let relabel_map = Matrix6::from_fn(|i, j| {
             let mut e = Vector6::zeros();

@@ -83,6 +83,23 @@ fn controller_contract() {
     assert_eq!((ctl.applied, ctl.impacts), (s.samples, 1));
 }
 
+/// The optional prefilter smooths the reference the LQR tracks, so the robot lags the
+/// (unfiltered) table more; a negative time constant is a design error.
+#[test]
+fn prefilter_trades_lag_for_smoothness() {
+    let mut base = Scenario::builtin("static_step_lqr").unwrap();
+    base.sim.duration_s = 4.0;
+    let mut filtered = base.clone();
+    filtered.controller =
+        icub_sim::scenario::ControllerSpec::Lqr(LqrParams { prefilter_tau_s: [0.05; 6], ..LqrParams::default() });
+    let a = base.run(None, &mut icub_sim::NullRecorder).unwrap();
+    let b = filtered.run(None, &mut icub_sim::NullRecorder).unwrap();
+    assert_eq!((a.outcome.clone(), b.outcome.clone()), (Outcome::Completed, Outcome::Completed));
+    assert!(b.rms_error_rad.norm() > a.rms_error_rad.norm(), "the filtered reference lags the table");
+    let bad = LqrParams { prefilter_tau_s: [-1.0; 6], ..LqrParams::default() };
+    assert!(LqrController::design(&Model::icub(), &bad, 1e-3).is_err());
+}
+
 #[test]
 fn design_errors_are_named() {
     let model = Model::icub();
