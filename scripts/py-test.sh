@@ -14,7 +14,9 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 # Versions that work together here (shared/TOOLCHAIN.md): maturin 1.16 builds
 # the abi3 wheel; pin is Pinocchio, used only by py/tests/test_pinocchio.py;
 # mypy provides stubtest, which checks _native.pyi against the built module; mcap (the
-# official reader) and jsonschema check the simulator's MCAP logs (test_mcap_logs.py).
+# official reader) and jsonschema check the simulator's MCAP logs (test_mcap_logs.py);
+# scipy and control (python-control, with slycot's SLICOT wrappers from a wheel) are the
+# references of iw.c2d and iw.dlqr (test_control.py).
 PY_DEPS=(
     "maturin==1.16.0"
     "numpy==2.4.6"
@@ -23,6 +25,9 @@ PY_DEPS=(
     "mypy==2.4.1"
     "mcap==1.6.0"
     "jsonschema==4.26.0"
+    "scipy==1.17.1"
+    "control==0.10.2"
+    "slycot==0.7.1"
 )
 
 if [ ! -x .venv/bin/python ]; then

@@ -11,7 +11,10 @@
 //! | [`DynamicsError::NonFiniteInput`] | `ValueError` (bad input, SPEC section 4) |
 //! | [`DynamicsError::MassMatrixNotSpd`] | `icub_walk.DynamicsError` (`IcubWalkError`) |
 //! | bad arrays (shape, dtype, NaN/inf; `conv.rs`) | `ValueError` |
+//! | [`ControlError`] argument variants (shape, non-finite, `dt <= 0`, asymmetric or indefinite weights) | `ValueError` |
+//! | [`ControlError`] numerical variants (no stabilising solution, ill-conditioned, not converged) | `icub_walk.ControlError` (`IcubWalkError`, `ValueError`) |
 
+use icub_control::ControlError;
 use icub_dynamics::{DynamicsError, ParamError};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -22,6 +25,7 @@ const ERRORS_MODULE: &str = "icub_walk._errors";
 
 static PARAMETER_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 static DYNAMICS_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static CONTROL_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 
 /// A Python exception of the class `name` from `icub_walk._errors` with `msg`.
 /// Should the import ever fail (a broken installation), the import error is
@@ -59,4 +63,44 @@ pub fn parameter_error_msg(py: Python<'_>, msg: String) -> PyErr {
 /// `ValueError` for a bad array argument (shape, dtype, non-finite entry).
 pub fn bad_array(msg: String) -> PyErr {
     PyValueError::new_err(msg)
+}
+
+/// The Python spelling of an `icub-control` argument name (`iw.c2d(A, B, dt)`,
+/// `iw.dlqr(A, B, Q, R)`).
+fn python_arg(arg: &'static str) -> &'static str {
+    match arg {
+        "a" => "A",
+        "b" => "B",
+        "q" => "Q",
+        "r" => "R",
+        "dt_s" => "dt",
+        other => other,
+    }
+}
+
+/// `ControlError` -> `ValueError` (bad arguments, named as in Python) or
+/// `icub_walk.ControlError` (valid input without a stabilising solution, or a
+/// numerical failure).
+pub fn control_error(py: Python<'_>, e: &ControlError) -> PyErr {
+    use ControlError as E;
+    let renamed = match e.clone() {
+        E::NonFinite { arg, row, col, value } => E::NonFinite { arg: python_arg(arg), row, col, value },
+        E::NotSquare { arg, rows, cols } => E::NotSquare { arg: python_arg(arg), rows, cols },
+        E::DimensionMismatch { arg, expected_rows, expected_cols, got_rows, got_cols } => {
+            E::DimensionMismatch { arg: python_arg(arg), expected_rows, expected_cols, got_rows, got_cols }
+        }
+        E::NotPositive { arg, value } => E::NotPositive { arg: python_arg(arg), value },
+        E::NotSymmetric { arg, asymmetry, tolerance } => E::NotSymmetric { arg: python_arg(arg), asymmetry, tolerance },
+        E::NotPositiveDefinite { arg, min_eigenvalue } => {
+            E::NotPositiveDefinite { arg: python_arg(arg), min_eigenvalue }
+        }
+        E::NotPositiveSemidefinite { arg, min_eigenvalue } => {
+            E::NotPositiveSemidefinite { arg: python_arg(arg), min_eigenvalue }
+        }
+        E::InvalidArgument { arg, reason } => E::InvalidArgument { arg: python_arg(arg), reason },
+        other => {
+            return raise(py, &CONTROL_ERROR, "ControlError", other.to_string());
+        }
+    };
+    PyValueError::new_err(renamed.to_string())
 }

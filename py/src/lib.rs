@@ -17,6 +17,7 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
+mod control;
 mod conv;
 mod errors;
 
@@ -300,5 +301,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("JOINT_NAMES", PyTuple::new(m.py(), JOINT_NAMES)?)?;
     m.add_class::<Model>()?;
+    control::register(m)?;
     Ok(())
 }

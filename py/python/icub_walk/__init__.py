@@ -15,18 +15,27 @@ the stance ankle; ``q = [θ1..θ6]`` = stance ankle, stance knee, stance hip,
 trunk, swing hip, swing knee (``JOINT_NAMES``); knee flexion negative, hip
 flexion positive; ``q = 0`` is upright with the legs together.
 
+Control design (``icub-control``): ``c2d(A, B, dt) -> (Phi, Gamma)``
+(zero-order hold) and ``dlqr(A, B, Q, R) -> (K, S, E)`` (discrete LQR,
+python-control's meaning: ``u = -K x``, ``E`` the closed-loop eigenvalues).
+
 Bad arrays raise :class:`ValueError`; bad parameters raise
-:class:`ParameterError` (a :class:`ValueError` and an :class:`IcubWalkError`).
+:class:`ParameterError` (a :class:`ValueError` and an :class:`IcubWalkError`);
+a control problem without a stabilising solution raises :class:`ControlError`
+(also both).
 """
 
-from ._errors import DynamicsError, IcubWalkError, ParameterError
-from ._native import JOINT_NAMES, Model, __version__
+from ._errors import ControlError, DynamicsError, IcubWalkError, ParameterError
+from ._native import JOINT_NAMES, Model, __version__, c2d, dlqr
 
 __all__ = [
     "JOINT_NAMES",
+    "ControlError",
     "DynamicsError",
     "IcubWalkError",
     "Model",
     "ParameterError",
     "__version__",
+    "c2d",
+    "dlqr",
 ]

@@ -5,7 +5,7 @@ They are defined in Python so that :class:`ParameterError` can subclass both
 imports them from here to raise them (see ``py/src/errors.rs`` for the mapping).
 """
 
-__all__ = ["IcubWalkError", "ParameterError", "DynamicsError"]
+__all__ = ["IcubWalkError", "ParameterError", "DynamicsError", "ControlError"]
 
 
 class IcubWalkError(Exception):
@@ -25,5 +25,17 @@ class ParameterError(IcubWalkError, ValueError):
 
 class DynamicsError(IcubWalkError):
     """A model evaluation failed numerically (e.g. ``M(q)`` not positive definite)."""
+
+    __module__ = "icub_walk"
+
+
+class ControlError(IcubWalkError, ValueError):
+    """A control design has no valid answer for valid input.
+
+    Raised by :func:`dlqr` when no stabilising Riccati solution exists (a mode
+    on or outside the unit circle that ``B`` cannot stabilise or ``Q`` does not
+    detect), or when a dense kernel fails numerically. Bad arguments raise a
+    plain :class:`ValueError` instead.
+    """
 
     __module__ = "icub_walk"

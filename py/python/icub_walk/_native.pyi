@@ -9,7 +9,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ._types import Link
 
-__all__ = ["__version__", "JOINT_NAMES", "Model"]
+__all__ = ["__version__", "JOINT_NAMES", "Model", "c2d", "dlqr"]
 
 __version__: Final[str]
 JOINT_NAMES: Final[tuple[str, str, str, str, str, str]]
@@ -66,3 +66,13 @@ class Model:
         self, q0: ArrayLike
     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """(A (12, 12), B (12, 6)) about q0 (6,) at rest; x = (q - q0, qd), u = tau - g(q0)."""
+
+def c2d(
+    A: ArrayLike, B: ArrayLike, dt: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Zero-order hold: (Phi (n, n), Gamma (n, m)). A: (n, n); B: (n, m); dt: s > 0."""
+
+def dlqr(
+    A: ArrayLike, B: ArrayLike, Q: ArrayLike, R: ArrayLike
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.complex128]]:
+    """Discrete LQR: (K (m, n), S (n, n), E (n,) complex); u = -K x."""

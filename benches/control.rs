@@ -1,0 +1,71 @@
+//! Criterion benchmarks of `icub-control` on the iCub's own plant:
+//!
+//! - `dare_18x6`: the Riccati equation of the integral-action plant (report
+//!   eq. 239) of the 6-joint model linearised upright (`Model::linearize`),
+//!   discretised at 1 ms, with the report's weights (SPEC section 3).
+//! - `c2d_12`: zero-order hold of that 12-state, 6-input plant at 1 ms.
+//! - `control_step_lqr`: one 1 ms control-loop step of the runtime controller
+//!   (observer + control law + integrator), 6 joints.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use icub_control::{
+    IntegralLqrController, IntegralWeights, augment, c2d, dare, integral_lqr, reduced_observer_default,
+};
+use icub_dynamics::{Model, nalgebra::DMatrix, nalgebra::SVector, nalgebra::Vector6};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn plant() -> (DMatrix<f64>, DMatrix<f64>) {
+    let model = Model::icub();
+    let lin = model.linearize(&Vector6::zeros()).expect("linearisation upright");
+    let a = DMatrix::from_fn(12, 12, |i, j| lin.a[(i, j)]);
+    let b = DMatrix::from_fn(12, 6, |i, j| lin.b[(i, j)]);
+    (a, b)
+}
+
+fn bench_control(c: &mut Criterion) {
+    let (a, b) = plant();
+    let dt = 1e-3;
+    let (phi, gamma) = c2d(&a, &b, dt).unwrap();
+    let w = IntegralWeights::report();
+    let (phi_d, gamma_d) = augment(&phi, &gamma, 6).unwrap();
+    let q = w.q();
+    let sol = dare(&phi_d, &gamma_d, &q, &w.r).unwrap();
+    eprintln!(
+        "dare_18x6: {} doubling steps, relative residual {:.2e}, spectral radius <= {:.6}",
+        sol.iterations, sol.residual, sol.spectral_radius_bound
+    );
+
+    let mut g = c.benchmark_group("control");
+    g.bench_function("dare_18x6", |bch| {
+        bch.iter(|| dare(black_box(&phi_d), black_box(&gamma_d), black_box(&q), black_box(&w.r)).unwrap())
+    });
+    g.bench_function("c2d_12", |bch| bch.iter(|| c2d(black_box(&a), black_box(&b), black_box(dt)).unwrap()));
+
+    let lqr = integral_lqr(&phi, &gamma, 6, &w).unwrap();
+    let obs = reduced_observer_default(&phi, &gamma, 6).unwrap();
+    let mut ctl = IntegralLqrController::<6, 6>::new(&lqr, &obs).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let samples: Vec<(SVector<f64, 6>, SVector<f64, 6>, SVector<f64, 6>)> = (0..256)
+        .map(|_| {
+            let x1 = SVector::from_fn(|_, _| rng.random_range(-0.1..0.1));
+            let r = SVector::from_fn(|_, _| rng.random_range(-0.1..0.1));
+            let uff = SVector::from_fn(|_, _| rng.random_range(-20.0..20.0));
+            (x1, r, uff)
+        })
+        .collect();
+    let mut k = 0usize;
+    g.bench_function("control_step_lqr", |bch| {
+        bch.iter(|| {
+            k = (k + 1) & 255;
+            let (x1, r, uff) = &samples[k];
+            black_box(ctl.step(black_box(x1), black_box(r), black_box(uff)))
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench_control);
+criterion_main!(benches);
