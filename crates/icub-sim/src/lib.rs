@@ -14,6 +14,7 @@ pub mod lqr;
 pub mod record;
 pub mod reference;
 pub mod scenario;
+pub mod signal;
 pub mod sim;
 pub mod summary;
 
