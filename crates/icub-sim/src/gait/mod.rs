@@ -1,5 +1,6 @@
 //! Gaits: joint-space references the simulator tracks.
 
+pub mod human;
 pub mod static_gait;
 pub mod step;
 
