@@ -88,7 +88,7 @@ pub enum ControllerSpec {
     /// PD plus gravity compensation, gains per joint (N m/rad, N m s/rad).
     PdGravity { kp: [f64; 6], kd: [f64; 6] },
     /// Report section 7: reduced-order observer + LQR with integral action ([`LqrController`]).
-    Lqr(LqrParams),
+    Lqr(Box<LqrParams>),
 }
 
 /// The initial state; by default the gait's starting pose at rest.
@@ -180,7 +180,7 @@ impl Scenario {
                 (Box::new(g), q0)
             }
             GaitSpec::Static(p) => {
-                let g = StaticGait::new(&model, p.clone()).map_err(gait_err)?;
+                let g = StaticGait::new(&model, *p).map_err(gait_err)?;
                 let q0 = g.initial_pose();
                 (Box::new(g), q0)
             }

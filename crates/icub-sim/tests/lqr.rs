@@ -90,8 +90,10 @@ fn prefilter_trades_lag_for_smoothness() {
     let mut base = Scenario::builtin("static_step_lqr").unwrap();
     base.sim.duration_s = 4.0;
     let mut filtered = base.clone();
-    filtered.controller =
-        icub_sim::scenario::ControllerSpec::Lqr(LqrParams { prefilter_tau_s: [0.05; 6], ..LqrParams::default() });
+    filtered.controller = icub_sim::scenario::ControllerSpec::Lqr(Box::new(LqrParams {
+        prefilter_tau_s: [0.05; 6],
+        ..LqrParams::default()
+    }));
     let a = base.run(None, &mut icub_sim::NullRecorder).unwrap();
     let b = filtered.run(None, &mut icub_sim::NullRecorder).unwrap();
     assert_eq!((a.outcome.clone(), b.outcome.clone()), (Outcome::Completed, Outcome::Completed));
