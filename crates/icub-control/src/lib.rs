@@ -1,7 +1,7 @@
 //! Discrete-time control building blocks (report sections 7-8): zero-order-hold
 //! discretisation, the discrete algebraic Riccati equation and LQR, LQR with
-//! integral action, the reduced-order observer and a fixed-size runtime
-//! controller.
+//! integral action, the reduced-order observer, a fixed-size runtime
+//! controller, and the second-order PD design of section 8.2 ([`second_order`]).
 //!
 //! This crate takes plain state-space matrices (nalgebra `DMatrix<f64>` at
 //! design time, `SMatrix` at run time) and knows nothing about robots; it is
@@ -52,6 +52,7 @@ pub mod integral;
 pub mod observer;
 pub mod riccati;
 pub mod runtime;
+pub mod second_order;
 pub mod zoh;
 
 pub use error::{ControlError, Result};
@@ -61,6 +62,7 @@ pub use observer::{
 };
 pub use riccati::{Dare, DareMethod, DareOptions, Dlqr, dare, dare_with, dlqr};
 pub use runtime::IntegralLqrController;
+pub use second_order::{PdStructure, SecondOrderDesign, SecondOrderPlant, second_order_pd};
 pub use zoh::{c2d, expm};
 
 pub use nalgebra;
