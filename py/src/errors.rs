@@ -60,6 +60,14 @@ pub fn parameter_error_msg(py: Python<'_>, msg: String) -> PyErr {
     raise(py, &PARAMETER_ERROR, "ParameterError", msg)
 }
 
+static SCENARIO_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+
+/// `ScenarioError` (every variant: parse, unknown key or built-in, invalid value,
+/// parameters, gait, controller design) -> `icub_walk.ScenarioError` (`IcubWalkError`, `ValueError`).
+pub fn scenario_error(py: Python<'_>, e: &icub_sim::scenario::ScenarioError) -> PyErr {
+    raise(py, &SCENARIO_ERROR, "ScenarioError", e.to_string())
+}
+
 /// `ValueError` for a bad array argument (shape, dtype, non-finite entry).
 pub fn bad_array(msg: String) -> PyErr {
     PyValueError::new_err(msg)

@@ -20,6 +20,7 @@ use pyo3::types::{PyDict, PyList, PyTuple};
 mod control;
 mod conv;
 mod errors;
+mod sim;
 
 use conv::{out_mat6, out_points, out_vec2, out_vec6, vec6};
 
@@ -301,6 +302,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("JOINT_NAMES", PyTuple::new(m.py(), JOINT_NAMES)?)?;
     m.add_class::<Model>()?;
+    sim::register(m)?;
     control::register(m)?;
     Ok(())
 }

@@ -131,6 +131,18 @@ impl Scenario {
         })
     }
 
+    /// Parses the same layout from JSON (e.g. a Python dict); `source_name` appears in errors.
+    pub fn from_json_str(text: &str, source_name: &str) -> Result<Scenario, ScenarioError> {
+        let mut de = serde_json::Deserializer::from_str(text);
+        serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let path = e.path().to_string();
+            ScenarioError::Parse {
+                source_name: source_name.to_string(),
+                message: format!("at `{path}`: {}", e.into_inner()),
+            }
+        })
+    }
+
     /// A built-in scenario by name.
     pub fn builtin(name: &str) -> Result<Scenario, ScenarioError> {
         let (_, text) =

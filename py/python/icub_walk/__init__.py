@@ -19,14 +19,18 @@ Control design (``icub-control``): ``c2d(A, B, dt) -> (Phi, Gamma)``
 (zero-order hold) and ``dlqr(A, B, Q, R) -> (K, S, E)`` (discrete LQR,
 python-control's meaning: ``u = -K x``, ``E`` the closed-loop eigenvalues).
 
+Simulation (``icub-sim``): ``simulate(scenario)`` runs a built-in scenario, a
+scenario TOML file or a dict of the same layout, and returns the record as
+numpy arrays plus a summary (see its docstring).
+
 Bad arrays raise :class:`ValueError`; bad parameters raise
 :class:`ParameterError` (a :class:`ValueError` and an :class:`IcubWalkError`);
 a control problem without a stabilising solution raises :class:`ControlError`
 (also both).
 """
 
-from ._errors import ControlError, DynamicsError, IcubWalkError, ParameterError
-from ._native import JOINT_NAMES, Model, __version__, c2d, dlqr
+from ._errors import ControlError, DynamicsError, IcubWalkError, ParameterError, ScenarioError
+from ._native import JOINT_NAMES, Model, __version__, c2d, dlqr, simulate
 
 __all__ = [
     "JOINT_NAMES",
@@ -35,7 +39,9 @@ __all__ = [
     "IcubWalkError",
     "Model",
     "ParameterError",
+    "ScenarioError",
     "__version__",
     "c2d",
     "dlqr",
+    "simulate",
 ]

@@ -5,7 +5,7 @@ They are defined in Python so that :class:`ParameterError` can subclass both
 imports them from here to raise them (see ``py/src/errors.rs`` for the mapping).
 """
 
-__all__ = ["IcubWalkError", "ParameterError", "DynamicsError", "ControlError"]
+__all__ = ["IcubWalkError", "ParameterError", "DynamicsError", "ControlError", "ScenarioError"]
 
 
 class IcubWalkError(Exception):
@@ -36,6 +36,15 @@ class ControlError(IcubWalkError, ValueError):
     on or outside the unit circle that ``B`` cannot stabilise or ``Q`` does not
     detect), or when a dense kernel fails numerically. Bad arguments raise a
     plain :class:`ValueError` instead.
+    """
+
+    __module__ = "icub_walk"
+
+
+class ScenarioError(IcubWalkError, ValueError):
+    """A scenario that cannot run: unreadable, an unknown key or built-in name,
+    an invalid value, or a controller design that fails. The message names the
+    key (with its line for TOML files) or the field.
     """
 
     __module__ = "icub_walk"

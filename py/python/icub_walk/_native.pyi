@@ -9,7 +9,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ._types import Link
 
-__all__ = ["__version__", "JOINT_NAMES", "Model", "c2d", "dlqr"]
+__all__ = ["__version__", "JOINT_NAMES", "Model", "c2d", "dlqr", "simulate"]
 
 __version__: Final[str]
 JOINT_NAMES: Final[tuple[str, str, str, str, str, str]]
@@ -76,3 +76,8 @@ def dlqr(
     A: ArrayLike, B: ArrayLike, Q: ArrayLike, R: ArrayLike
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.complex128]]:
     """Discrete LQR: (K (m, n), S (n, n), E (n,) complex); u = -K x."""
+
+def simulate(
+    scenario: Union[str, os.PathLike[str], Mapping[str, Any]],
+) -> dict[str, Any]:
+    """Runs a scenario (built-in name, TOML path or dict); returns arrays and a summary."""

@@ -1,0 +1,131 @@
+//! Binding of the simulator: `simulate(scenario)` (SPEC section 4). Conversion,
+//! dispatch and error mapping only; the run itself releases the GIL.
+
+use icub_sim::record::{MemoryRecorder, Outcome, Sample};
+use icub_sim::scenario::{Scenario, ScenarioError};
+use numpy::prelude::*;
+use numpy::{PyArray1, PyArray2};
+use pyo3::exceptions::PyTypeError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyString};
+
+use crate::errors::scenario_error;
+
+/// Rows of one field of every sample as an (n, k) array.
+fn rows<'py, const K: usize>(
+    py: Python<'py>,
+    s: &[Sample],
+    f: impl Fn(&Sample) -> [f64; K],
+) -> Bound<'py, PyArray2<f64>> {
+    let data: Vec<f64> = s.iter().flat_map(f).collect();
+    PyArray1::from_vec(py, data).reshape([s.len(), K]).expect("length is n * K")
+}
+
+fn col<'py>(py: Python<'py>, s: &[Sample], f: impl Fn(&Sample) -> f64) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_vec(py, s.iter().map(f).collect())
+}
+
+fn six(v: &icub_dynamics::nalgebra::Vector6<f64>) -> [f64; 6] {
+    [v[0], v[1], v[2], v[3], v[4], v[5]]
+}
+
+/// Runs a scenario and returns its record as numpy arrays.
+///
+/// ``scenario``: a built-in name (see ``icub-sim scenarios``), a path to a
+/// scenario ``.toml`` file, or a dict with the same layout as the TOML
+/// (``name``, ``sim``, ``gait``, ``controller``, ...). Returns a dict with
+/// ``n`` = number of control samples:
+///
+/// - ``t`` (n,), s; ``step`` (n,) int; ``t_step`` (n,), s since the step began;
+/// - ``q``, ``qd``, ``q_ref``, ``qd_ref`` (n, 6), rad and rad/s;
+/// - ``tau`` (n, 6), N m applied; ``saturated`` (n, 6) bool;
+/// - ``com`` (n, 2) world COM, m; ``ground_reaction`` (n, 2), N; ``cop`` (n,), m (NaN if unloaded);
+/// - ``stance_ankle_x`` (n,), m;
+/// - ``impacts``: a list of dicts (``t``, ``step``, ``impulse`` (2,), ``step_length``,
+///   ``q_minus``, ``qd_minus``, ``q_plus``, ``qd_plus`` (6,), ``validity``);
+/// - ``summary``: a dict (``outcome``, ``outcome_text``, ``steps``, ``duration_s``,
+///   ``distance_m``, ``rms_error_rad``, ``max_error_rad``, ``peak_torque_nm`` (6,),
+///   ``torque_limit_nm`` (6 floats, NaN = none), ``saturated_samples`` (6,),
+///   ``min_balance_margin_m`` (float or None)).
+///
+/// Raises ``icub_walk.ScenarioError`` (a ``ValueError``) naming the key for a bad scenario.
+#[pyfunction]
+pub fn simulate<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+    let (sc, base) = if let Ok(s) = scenario.cast::<PyString>() {
+        let name: String = s.extract()?;
+        let (sc, path) = py.detach(|| Scenario::load(&name)).map_err(|e| scenario_error(py, &e))?;
+        (sc, path.and_then(|p| p.parent().map(|d| d.to_path_buf())))
+    } else if scenario.is_instance_of::<PyDict>() {
+        let json = py.import("json")?.call_method1("dumps", (scenario,))?;
+        let text: String = json.extract()?;
+        (Scenario::from_json_str(&text, "scenario dict").map_err(|e| scenario_error(py, &e))?, None)
+    } else if let Ok(p) = scenario.extract::<std::path::PathBuf>() {
+        let name = p.to_string_lossy().into_owned();
+        let (sc, path) = py.detach(|| Scenario::load(&name)).map_err(|e| scenario_error(py, &e))?;
+        (sc, path.and_then(|p| p.parent().map(|d| d.to_path_buf())))
+    } else {
+        return Err(PyTypeError::new_err(format!(
+            "scenario: expected a built-in name, a path or a dict, got {}",
+            scenario.get_type().name()?
+        )));
+    };
+    let (summary, rec) = py
+        .detach(|| {
+            let mut rec = MemoryRecorder::default();
+            sc.run(base.as_deref(), &mut rec).map(|s| (s, rec))
+        })
+        .map_err(|e: ScenarioError| scenario_error(py, &e))?;
+    let s = &rec.samples;
+    let out = PyDict::new(py);
+    out.set_item("t", col(py, s, |x| x.t_s))?;
+    out.set_item("step", PyArray1::from_vec(py, s.iter().map(|x| x.step as i64).collect()))?;
+    out.set_item("t_step", col(py, s, |x| x.t_step_s))?;
+    out.set_item("q", rows(py, s, |x| six(&x.q)))?;
+    out.set_item("qd", rows(py, s, |x| six(&x.qd)))?;
+    out.set_item("q_ref", rows(py, s, |x| six(&x.q_ref)))?;
+    out.set_item("qd_ref", rows(py, s, |x| six(&x.qd_ref)))?;
+    out.set_item("tau", rows(py, s, |x| six(&x.tau)))?;
+    let sat: Vec<bool> = s.iter().flat_map(|x| x.saturated).collect();
+    out.set_item("saturated", PyArray1::from_vec(py, sat).reshape([s.len(), 6])?)?;
+    out.set_item("com", rows(py, s, |x| [x.com_world_m.x, x.com_world_m.y]))?;
+    out.set_item("ground_reaction", rows(py, s, |x| [x.ground_reaction_n.x, x.ground_reaction_n.y]))?;
+    out.set_item("cop", col(py, s, |x| x.cop_m.unwrap_or(f64::NAN)))?;
+    out.set_item("stance_ankle_x", col(py, s, |x| x.stance_ankle_x_m))?;
+    let impacts = PyList::empty(py);
+    for e in &rec.impacts {
+        let d = PyDict::new(py);
+        d.set_item("t", e.t_s)?;
+        d.set_item("step", e.step)?;
+        d.set_item("impulse", PyArray1::from_vec(py, vec![e.impulse_ns.x, e.impulse_ns.y]))?;
+        d.set_item("step_length", e.step_length_m)?;
+        d.set_item("q_minus", PyArray1::from_vec(py, six(&e.q_minus).to_vec()))?;
+        d.set_item("qd_minus", PyArray1::from_vec(py, six(&e.qd_minus).to_vec()))?;
+        d.set_item("q_plus", PyArray1::from_vec(py, six(&e.q_plus).to_vec()))?;
+        d.set_item("qd_plus", PyArray1::from_vec(py, six(&e.qd_plus).to_vec()))?;
+        d.set_item("validity", format!("{:?}", e.validity).to_lowercase())?;
+        impacts.append(d)?;
+    }
+    out.set_item("impacts", impacts)?;
+    let sm = PyDict::new(py);
+    sm.set_item("scenario", &sc.name)?;
+    sm.set_item("outcome", summary.outcome.name())?;
+    sm.set_item("outcome_text", summary.outcome.to_string())?;
+    sm.set_item("completed", summary.outcome == Outcome::Completed)?;
+    sm.set_item("steps", summary.steps)?;
+    sm.set_item("samples", summary.samples)?;
+    sm.set_item("duration_s", summary.duration_s)?;
+    sm.set_item("distance_m", summary.distance_m)?;
+    sm.set_item("rms_error_rad", PyArray1::from_vec(py, six(&summary.rms_error_rad).to_vec()))?;
+    sm.set_item("max_error_rad", PyArray1::from_vec(py, six(&summary.max_error_rad).to_vec()))?;
+    sm.set_item("peak_torque_nm", PyArray1::from_vec(py, six(&summary.peak_torque_nm).to_vec()))?;
+    let limits: Vec<f64> = summary.torque_limit_nm.iter().map(|l| l.unwrap_or(f64::NAN)).collect();
+    sm.set_item("torque_limit_nm", PyArray1::from_vec(py, limits))?;
+    sm.set_item("saturated_samples", summary.saturated_samples.to_vec())?;
+    sm.set_item("min_balance_margin_m", summary.min_balance_margin_m)?;
+    out.set_item("summary", sm)?;
+    Ok(out)
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(simulate, m)?)
+}
