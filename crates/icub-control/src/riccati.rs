@@ -18,8 +18,15 @@
 //!
 //! `H_k` is the cost of the `2^k`-step horizon and converges quadratically to
 //! `S`, at the rate `ρ(A - B K)^{2^{k+1}}`; `W_k` is never singular in exact
-//! arithmetic (`G_k, H_k >= 0`). One step is one LU of an n × n matrix, one
-//! solve with 2n right-hand sides and six n × n products (faer).
+//! arithmetic (`G_k, H_k >= 0`). One step is one Gauss-Jordan elimination
+//! with partial pivoting of `[W_k | A_k | G_k]` (n × 3n, written here: rank-one
+//! updates by column blocks, AVX2 + FMA when the CPU has them) and six
+//! n × n products (faer); about 17 n^3 flops. The iteration stops when the
+//! relative change of `H` is below [`DareOptions::tolerance`], or when the
+//! quadratic error model `e_{k+1} ≈ c e_k^2` (with `c` estimated from the last
+//! two changes) puts the next change a thousand times below it.
+//! On the report's 18-state integral plant at 1 ms (closed-loop poles within
+//! 3e-4 of the unit circle) that takes 16 steps.
 //!
 //! # Failure detection (never an endless loop)
 //!
@@ -28,7 +35,9 @@
 //!   [`ControlError::NotPositiveSemidefinite`], [`ControlError::NotSymmetric`]).
 //! - A mode outside the unit circle that `B` cannot reach makes `H_k` grow
 //!   doubly exponentially: detected within a few steps as
-//!   [`ControlError::NotStabilisable`].
+//!   [`ControlError::NotStabilisable`]. (When round-off leaks a trace of `B`
+//!   into such a mode, the iteration may instead settle on a huge `S` whose
+//!   closed loop is unstable: the certificate below rejects it.)
 //! - A mode on the unit circle that `B` cannot reach makes `H_k` grow without
 //!   settling: the iteration stops at [`DareOptions::max_iterations`]
 //!   ([`ControlError::RiccatiNotConverged`]).
@@ -40,11 +49,9 @@
 //! - The relative residual (below) must be at most [`DareOptions::max_residual`]
 //!   ([`ControlError::ResidualTooLarge`]).
 
-use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-use faer::linalg::lu::partial_pivoting::{factor as lu_factor, solve as lu_solve};
 use faer::linalg::matmul::matmul;
 use faer::linalg::solvers::Solve;
-use faer::{Accum, Conj, Mat, MatMut, MatRef, Par, Side};
+use faer::{Accum, Mat, MatMut, MatRef, Par, Side};
 use nalgebra::{Complex, DMatrix};
 
 use crate::check;
@@ -219,17 +226,26 @@ fn check_psd(arg: &'static str, m: MatRef<'_, f64>) -> Result<()> {
 }
 
 /// Scratch of the doubling iteration, allocated once per solve.
+///
+/// `A_k` is kept transposed (`at = A_k^T`). The solve `W^{-1} [A_k | G_k]`
+/// runs as Gauss-Jordan elimination with partial pivoting on the row-major
+/// augmented matrix `[W | A_k | G_k]` (n × 3n, row stride `stride`), which
+/// faer sees as the column-major `[W^T; A_k^T; G_k]` (3n × n): `W^T = I + H G`
+/// and `A_k^T` are written there directly, and after the elimination the
+/// same memory holds `X1^T = (W^{-1} A_k)^T` and `Y = W^{-1} G_k` (symmetric).
 struct Doubling {
+    n: usize,
+    stride: usize,
     g: Mat<f64>,
     h: Mat<f64>,
-    ak: Mat<f64>,
-    w: Mat<f64>,
-    rhs: Mat<f64>,
+    at: Mat<f64>,
+    /// Backing store of the augmented matrix; it starts at `aug_offset` (64-byte aligned).
+    aug_buf: Vec<f64>,
+    aug_offset: usize,
+    pivot_row: Vec<f64>,
+    mult: Vec<(usize, f64)>,
     t: Mat<f64>,
     tmp: Mat<f64>,
-    perm: Vec<usize>,
-    perm_inv: Vec<usize>,
-    buf: MemBuffer,
 }
 
 enum DoublingEnd {
@@ -238,94 +254,239 @@ enum DoublingEnd {
     MaxIterations { iterations: usize, relative_change: f64 },
 }
 
+/// Column `j` of a column-major faer matrix as a slice.
+fn col(m: MatRef<'_, f64>, j: usize) -> &[f64] {
+    m.col(j).try_as_col_major().expect("contiguous column").as_slice()
+}
+
+/// Frobenius norm without scaling (overflow shows as infinity, which the caller treats as divergence).
+fn fro(m: MatRef<'_, f64>) -> f64 {
+    let mut acc = [0.0f64; 4];
+    for j in 0..m.ncols() {
+        let c = col(m, j);
+        let mut chunks = c.chunks_exact(4);
+        for ch in &mut chunks {
+            for (a, v) in acc.iter_mut().zip(ch) {
+                *a += v * v;
+            }
+        }
+        for (a, v) in acc.iter_mut().zip(chunks.remainder()) {
+            *a += v * v;
+        }
+    }
+    (acc[0] + acc[1] + acc[2] + acc[3]).sqrt()
+}
+
+/// `h += d`; returns `(||d||_F, ||h||_F)` of the update and the result.
+fn add_and_norms(h: &mut Mat<f64>, d: MatRef<'_, f64>) -> (f64, f64) {
+    let (mut sd, mut sh) = (0.0, 0.0);
+    for j in 0..h.ncols() {
+        let dc = col(d, j);
+        let hc = h.as_mut().col_mut(j).try_as_col_major_mut().expect("contiguous column").as_slice_mut();
+        for (hv, dv) in hc.iter_mut().zip(dc) {
+            *hv += dv;
+            sd += dv * dv;
+            sh += *hv * *hv;
+        }
+    }
+    (sd.sqrt(), sh.sqrt())
+}
+
+/// Gauss-Jordan elimination with partial pivoting of the row-major matrix in
+/// `aug` (n rows of `stride` entries; the first n columns square, the rest of
+/// the first `width` right-hand sides, zeros beyond). On return the
+/// right-hand-side columns hold the solution. `false` if a pivot is zero or not
+/// finite. `mult` is scratch of n entries.
+///
+/// Each rank-one update runs by 8- (then 4-) wide column blocks from the block
+/// holding column k + 1, over all rows with a non-zero multiplier: the
+/// columns below k + 1 of the pivot row are zero (eliminated earlier), so the
+/// extended range changes nothing there and the loops have no remainders.
+#[inline(always)]
+fn gauss_jordan_body<const FMA: bool>(
+    aug: &mut [f64],
+    pivot_row: &mut [f64],
+    mult: &mut [(usize, f64)],
+    n: usize,
+    width: usize,
+    stride: usize,
+) -> bool {
+    let width = width.div_ceil(4) * 4;
+    debug_assert!(width <= stride && pivot_row.len() >= width && mult.len() >= n);
+    for k in 0..n {
+        let mut p = k;
+        let mut best = aug[k * stride + k].abs();
+        for i in (k + 1)..n {
+            let v = aug[i * stride + k].abs();
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        if !(best > 0.0 && best.is_finite()) {
+            return false;
+        }
+        let start = (k + 1) & !3;
+        if p != k {
+            let (upper, lower) = aug.split_at_mut(p * stride);
+            upper[k * stride + k..k * stride + width].swap_with_slice(&mut lower[k..width]);
+        }
+        let inv = 1.0 / aug[k * stride + k];
+        {
+            let row = &mut aug[k * stride..k * stride + width];
+            for v in &mut row[k + 1..] {
+                *v *= inv;
+            }
+            row[k] = 1.0;
+            pivot_row[start..width].copy_from_slice(&row[start..width]);
+            pivot_row[k] = 0.0;
+        }
+        // Negated multipliers of the other rows (column k), which becomes e_k.
+        let mut count = 0;
+        for i in 0..n {
+            let f = aug[i * stride + k];
+            if i != k && f != 0.0 {
+                aug[i * stride + k] = 0.0;
+                mult[count] = (i * stride, -f);
+                count += 1;
+            }
+        }
+        let mult = &mult[..count];
+        let mut jb = start;
+        while jb < width {
+            if jb + 8 <= width {
+                let pv: [f64; 8] = pivot_row[jb..jb + 8].try_into().expect("8 entries");
+                for &(off, f) in mult {
+                    let r: &mut [f64; 8] = (&mut aug[off + jb..off + jb + 8]).try_into().expect("8 entries");
+                    for (x, y) in r.iter_mut().zip(pv) {
+                        *x = if FMA { f.mul_add(y, *x) } else { *x + f * y };
+                    }
+                }
+                jb += 8;
+            } else {
+                let pv: [f64; 4] = pivot_row[jb..jb + 4].try_into().expect("4 entries");
+                for &(off, f) in mult {
+                    let r: &mut [f64; 4] = (&mut aug[off + jb..off + jb + 4]).try_into().expect("4 entries");
+                    for (x, y) in r.iter_mut().zip(pv) {
+                        *x = if FMA { f.mul_add(y, *x) } else { *x + f * y };
+                    }
+                }
+                jb += 4;
+            }
+        }
+    }
+    true
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn gauss_jordan_avx2(
+    aug: &mut [f64],
+    pivot_row: &mut [f64],
+    mult: &mut [(usize, f64)],
+    n: usize,
+    width: usize,
+    stride: usize,
+) -> bool {
+    gauss_jordan_body::<true>(aug, pivot_row, mult, n, width, stride)
+}
+
+/// [`gauss_jordan_body`] with AVX2 + FMA when the CPU has them.
+fn gauss_jordan(
+    aug: &mut [f64],
+    pivot_row: &mut [f64],
+    mult: &mut [(usize, f64)],
+    n: usize,
+    width: usize,
+    stride: usize,
+) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU supports the features the function is compiled for.
+        return unsafe { gauss_jordan_avx2(aug, pivot_row, mult, n, width, stride) };
+    }
+    gauss_jordan_body::<false>(aug, pivot_row, mult, n, width, stride)
+}
+
 impl Doubling {
     fn new(a: MatRef<'_, f64>, g: Mat<f64>, q: MatRef<'_, f64>) -> Self {
         let n = a.nrows();
-        let req = StackReq::any_of(&[
-            lu_factor::lu_in_place_scratch::<usize, f64>(n, n, Par::Seq, Default::default()),
-            lu_solve::solve_in_place_scratch::<usize, f64>(n, 2 * n, Par::Seq),
-        ]);
-        Self {
+        let stride = (3 * n).div_ceil(8) * 8;
+        let mut d = Self {
+            n,
+            stride,
             g,
             h: q.to_owned(),
-            ak: a.to_owned(),
-            w: Mat::zeros(n, n),
-            rhs: Mat::zeros(n, 2 * n),
+            at: a.transpose().to_owned(),
+            aug_buf: vec![0.0; n * stride + 8],
+            aug_offset: 0,
+            pivot_row: vec![0.0; stride],
+            mult: vec![(0, 0.0); n],
             t: Mat::zeros(n, n),
             tmp: Mat::zeros(n, n),
-            perm: vec![0; n],
-            perm_inv: vec![0; n],
-            buf: MemBuffer::new(req),
-        }
+        };
+        // Rows of `stride` (a multiple of 8) entries from a 64-byte boundary: the 4-wide
+        // updates of the elimination then never straddle a cache line.
+        d.aug_offset = d.aug_buf.as_ptr().align_offset(64).min(8);
+        d
     }
 
     fn run(&mut self, options: &DareOptions) -> DoublingEnd {
-        let n = self.h.nrows();
+        let n = self.n;
+        let stride = self.stride;
+        if n == 0 {
+            return DoublingEnd::Converged { iterations: 0 };
+        }
+        // Column-major n × n views over `aug` need (n - 1) * stride + n entries from their offset.
+        let len = (n - 1) * stride + n;
         let mut last_change = f64::INFINITY;
+        let aug = &mut self.aug_buf[self.aug_offset..self.aug_offset + n * stride];
         for k in 0..options.max_iterations {
             let iterations = k + 1;
-            // W = I + G H, LU-factored in place.
-            for j in 0..n {
-                for i in 0..n {
-                    self.w[(i, j)] = if i == j { 1.0 } else { 0.0 };
-                }
-            }
-            matmul(self.w.as_mut(), Accum::Add, self.g.as_ref(), self.h.as_ref(), 1.0, Par::Seq);
-            let stack = MemStack::new(&mut self.buf);
-            let (_, perm) = lu_factor::lu_in_place(
-                self.w.as_mut(),
-                &mut self.perm,
-                &mut self.perm_inv,
-                Par::Seq,
-                stack,
-                Default::default(),
-            );
-            // [X1 | Y] = W^{-1} [A_k | G_k]
-            self.rhs.as_mut().subcols_mut(0, n).copy_from(&self.ak);
-            self.rhs.as_mut().subcols_mut(n, n).copy_from(&self.g);
-            lu_solve::solve_in_place_with_conj(
-                self.w.as_ref(),
-                self.w.as_ref(),
-                perm,
-                Conj::No,
-                self.rhs.as_mut(),
-                Par::Seq,
-                stack,
-            );
-            let x1 = self.rhs.as_ref().subcols(0, n);
-            let y = self.rhs.as_ref().subcols(n, n);
-            // H += A_k^T (H X1)
-            matmul(self.t.as_mut(), Accum::Replace, self.h.as_ref(), x1, 1.0, Par::Seq);
-            matmul(self.tmp.as_mut(), Accum::Replace, self.ak.transpose(), self.t.as_ref(), 1.0, Par::Seq);
-            let change = self.tmp.norm_l2();
-            self.h += &self.tmp;
-            symmetrise(self.h.as_mut());
-            // G += A_k (Y A_k^T)   (Y = W^{-1} G is symmetric)
-            matmul(self.t.as_mut(), Accum::Replace, y, self.ak.transpose(), 1.0, Par::Seq);
-            matmul(self.g.as_mut(), Accum::Add, self.ak.as_ref(), self.t.as_ref(), 1.0, Par::Seq);
-            symmetrise(self.g.as_mut());
-            // A_k <- A_k X1
-            matmul(self.tmp.as_mut(), Accum::Replace, self.ak.as_ref(), x1, 1.0, Par::Seq);
-            std::mem::swap(&mut self.ak, &mut self.tmp);
-
-            let h_norm = self.h.norm_l2();
-            let g_norm = self.g.norm_l2();
-            let a_norm = self.ak.norm_l2();
-            // Doubly-exponential growth reaches 1e150 long before overflow would hide it.
-            if !(h_norm.is_finite() && g_norm.is_finite() && a_norm.is_finite())
-                || h_norm > 1e150
-                || g_norm > 1e150
-                || a_norm > 1e150
             {
+                let mut wt = MatMut::from_column_major_slice_with_stride_mut(&mut aug[..len], n, n, stride);
+                wt.fill(0.0);
+                for i in 0..n {
+                    wt[(i, i)] = 1.0;
+                }
+                matmul(wt, Accum::Add, self.h.as_ref(), self.g.as_ref(), 1.0, Par::Seq);
+                MatMut::from_column_major_slice_with_stride_mut(&mut aug[n..n + len], n, n, stride).copy_from(&self.at);
+                MatMut::from_column_major_slice_with_stride_mut(&mut aug[2 * n..2 * n + len], n, n, stride)
+                    .copy_from(&self.g);
+            }
+            if !gauss_jordan(aug, &mut self.pivot_row, &mut self.mult, n, 3 * n, stride) {
+                return DoublingEnd::Diverged { iterations };
+            }
+            let x1t = MatRef::from_column_major_slice_with_stride(&aug[n..n + len], n, n, stride);
+            let y = MatRef::from_column_major_slice_with_stride(&aug[2 * n..2 * n + len], n, n, stride);
+            // H += A_k^T H X1 = at (H X1) = at (X1^T H)^T   (H symmetric)
+            matmul(self.t.as_mut(), Accum::Replace, x1t, self.h.as_ref(), 1.0, Par::Seq);
+            matmul(self.tmp.as_mut(), Accum::Replace, self.at.as_ref(), self.t.transpose(), 1.0, Par::Seq);
+            let (change, h_norm) = add_and_norms(&mut self.h, self.tmp.as_ref());
+            // Doubly-exponential growth reaches 1e150 long before overflow would hide it.
+            if !h_norm.is_finite() || h_norm > 1e150 {
                 return DoublingEnd::Diverged { iterations };
             }
             let relative = if h_norm > 0.0 { change / h_norm } else { 0.0 };
-            // Quadratic convergence: once the change is tiny the next one is at round-off.
-            // Also stop on stagnation at the round-off floor.
-            if relative <= options.tolerance || (relative <= 1e-9 && relative >= 0.5 * last_change) {
+            // Converged when the change is below the tolerance, or when the quadratic model
+            // e_{k+1} ≈ c e_k^2 (c estimated from the last two changes) puts the next change
+            // far below it, or on stagnation at the round-off floor.
+            let predicted =
+                if last_change < 1e-2 { relative * relative * (relative / (last_change * last_change)) } else { 1.0 };
+            if relative <= options.tolerance
+                || (relative <= 1e-6 && predicted <= 1e-3 * options.tolerance)
+                || (relative <= 1e-9 && relative >= 0.5 * last_change)
+            {
                 return DoublingEnd::Converged { iterations };
             }
             last_change = relative;
+            // G += A_k Y A_k^T = at^T (Y at)
+            matmul(self.t.as_mut(), Accum::Replace, y, self.at.as_ref(), 1.0, Par::Seq);
+            matmul(self.g.as_mut(), Accum::Add, self.at.transpose(), self.t.as_ref(), 1.0, Par::Seq);
+            // A_{k+1}^T = (A_k X1)^T = X1^T A_k^T
+            matmul(self.tmp.as_mut(), Accum::Replace, x1t, self.at.as_ref(), 1.0, Par::Seq);
+            std::mem::swap(&mut self.at, &mut self.tmp);
+            // An overflow in G or A_k shows up in the next W (a non-finite pivot) or H.
         }
         DoublingEnd::MaxIterations { iterations: options.max_iterations, relative_change: last_change }
     }
@@ -340,7 +501,7 @@ fn stability_certificate(a_cl: MatRef<'_, f64>) -> std::result::Result<f64, f64>
     if n == 0 {
         return Ok(0.0);
     }
-    let norm0 = a_cl.norm_l2();
+    let norm0 = fro(a_cl);
     if norm0 == 0.0 {
         return Ok(0.0);
     }
@@ -358,7 +519,7 @@ fn stability_certificate(a_cl: MatRef<'_, f64>) -> std::result::Result<f64, f64>
             break;
         }
         matmul(tmp.as_mut(), Accum::Replace, p.as_ref(), p.as_ref(), 1.0, Par::Seq);
-        let nu = tmp.norm_l2();
+        let nu = fro(tmp.as_ref());
         if nu == 0.0 {
             return Ok(0.0);
         }
@@ -414,7 +575,8 @@ pub(crate) fn solve(
             return Err(ControlError::RiccatiNotConverged { iterations, relative_change });
         }
     };
-    let s = sda.h;
+    let mut s = sda.h;
+    symmetrise(s.as_mut());
 
     // K = (R + B'SB)^{-1} B'SA
     let mut sb = Mat::<f64>::zeros(n, m);
