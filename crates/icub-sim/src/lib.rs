@@ -11,6 +11,7 @@ pub mod gait;
 pub mod integrator;
 pub mod log;
 pub mod lqr;
+pub mod pd2;
 pub mod record;
 pub mod reference;
 pub mod scenario;

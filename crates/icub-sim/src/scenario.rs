@@ -10,18 +10,20 @@ use serde::{Deserialize, Serialize};
 use crate::controller::{Controller, Feedforward, JointPd};
 use crate::gait::{StaticGait, StaticGaitParams, StepGait, StepParams};
 use crate::lqr::{LqrController, LqrParams};
+use crate::pd2::{Pd2Params, SecondOrderPd};
 use crate::record::{Recorder, Summary};
 use crate::reference::{HoldPose, Reference};
 use crate::sim::{SimError, SimOptions, simulate};
 
 /// The built-in scenarios: (name, TOML text). The first is the default.
-pub const BUILTIN: [(&str, &str); 6] = [
+pub const BUILTIN: [(&str, &str); 7] = [
     ("walk_pd", include_str!("../scenarios/walk_pd.toml")),
     ("static_walk_lqr", include_str!("../scenarios/static_walk_lqr.toml")),
     ("static_step_lqr", include_str!("../scenarios/static_step_lqr.toml")),
     ("walk_fast", include_str!("../scenarios/walk_fast.toml")),
     ("walk_tipping", include_str!("../scenarios/walk_tipping.toml")),
     ("hold_pinned", include_str!("../scenarios/hold_pinned.toml")),
+    ("fast_static_pd", include_str!("../scenarios/fast_static_pd.toml")),
 ];
 
 /// Name of the scenario `cargo run --release` runs.
@@ -89,6 +91,8 @@ pub enum ControllerSpec {
     PdGravity { kp: [f64; 6], kd: [f64; 6] },
     /// Report section 7: reduced-order observer + LQR with integral action ([`LqrController`]).
     Lqr(Box<LqrParams>),
+    /// Report section 8.2: the second-order PD design, structures of Figure 9 ([`SecondOrderPd`]).
+    SecondOrderPd(Box<Pd2Params>),
 }
 
 /// The initial state; by default the gait's starting pose at rest.
@@ -112,6 +116,8 @@ pub enum ScenarioError {
     Params { scenario: String, source: icub_dynamics::ParamError },
     #[error("scenario `{scenario}`: controller: {source}")]
     Design { scenario: String, source: crate::lqr::LqrDesignError },
+    #[error("scenario `{scenario}`: controller: {source}")]
+    Pd2Design { scenario: String, source: crate::pd2::Pd2DesignError },
     #[error("scenario `{scenario}`: gait: {source}")]
     Gait { scenario: String, source: crate::reference::GaitError },
     #[error("scenario `{scenario}`: `{field}` = {value} is invalid ({expected})")]
@@ -215,6 +221,10 @@ impl Scenario {
             ControllerSpec::Lqr(p) => Box::new(
                 LqrController::design(&model, p, self.sim.dt_control_s)
                     .map_err(|source| ScenarioError::Design { scenario: self.name.clone(), source })?,
+            ),
+            ControllerSpec::SecondOrderPd(p) => Box::new(
+                SecondOrderPd::design(&model, p, self.sim.dt_control_s)
+                    .map_err(|source| ScenarioError::Pd2Design { scenario: self.name.clone(), source })?,
             ),
         };
         let q0 = self.initial.q0.map_or(start, Vector6::from);

@@ -1,0 +1,392 @@
+//! The second-order PD design of report section 8.2 (stage 1) on the robot:
+//! the model linearised about a pose `q0` (eq. 189) written as
+//! `A0 q̈ + A1 q̇ + A2 q = u` (`A0 = B2⁻¹ = M(q0)`, `A1 = −A0 A22`,
+//! `A2 = −A0 A21 = ∂g/∂q(q0)`), the gains `Kp = ωn² A0 − A2`,
+//! `Kd = 2ζωn A0 − A1` (eq. 244, full 6 × 6 matrices, [`icub_control::second_order`]),
+//! and one of the three structures of Figure 9 run in discrete time at the
+//! control period (the command is held over the period).
+//!
+//! In deviations `x̃ = q − q0`, `r̃ = r − q0`, with `v` the rate estimate:
+//!
+//! - (a) PD in the forward path: `u = Kp (N r̃ − x̃) + Kd (N ṙ − v)`;
+//! - (b) PD in the feedback path: `u = ωn² A0 r̃ − Kp x̃ − Kd v`. Figure 9b
+//!   takes a torque `r'` as reference; `ωn² A0 = Kp P` is the one static gain
+//!   that gives it unit, decoupled DC gain for a joint-angle reference (so `b`
+//!   is `c` with the pre-compensator, up to the numbers' rounding);
+//! - (c) P forward, D in an inner loop: `u = Kp (N r̃ − x̃) − Kd v`;
+//!
+//! with `N = I`, or the decoupling pre-compensator `N = P = Kp⁻¹ A0 ωn²` when
+//! `precompensator = true` (a and c; it makes `H_c(s) P = ωn²/(s² + 2ζωn s + ωn²) I`).
+//! `ṙ` is the reference's analytic rate. The torque applied is `τ = u + τ_ff`:
+//! `feedforward = "static"` (default, the linear design of the report):
+//! `τ_ff = g(q0)`; `"gravity"`: `τ_ff = g(q)` at the measured pose, and the
+//! gains are then designed for the gravity-compensated plant (`A2 = 0`, so
+//! `Kp = ωn² A0` and `P = I`).
+//!
+//! Rates: `velocity = "filtered_difference"` (default) measures angles only,
+//! `v_k = α v_{k−1} + (1 − α)(q_k − q_{k−1})/T` with `α = exp(−T/τ_f)`
+//! (`τ_f = velocity_filter_tau_s`; 0 = the raw difference), `v = 0` at the
+//! first sample; `"measured"` uses the true rates, for comparison. At a
+//! touchdown the rate estimate is relabelled and reset by the model's impact
+//! map applied to it, as the LQR adapter does.
+
+use icub_control::{PdStructure, SecondOrderDesign, SecondOrderPlant, nalgebra::DMatrix, second_order_pd};
+use icub_dynamics::nalgebra::{Matrix6, Vector6};
+use icub_dynamics::{Model, relabel};
+use serde::{Deserialize, Serialize};
+
+use crate::controller::{Controller, Measurement};
+use crate::reference::RefSample;
+
+/// Where the PD sits (Figure 9).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Pd2Structure {
+    /// (a) PD in the forward path (the report's choice in 8.4-8.5).
+    #[default]
+    #[serde(rename = "a")]
+    A,
+    /// (b) PD in the feedback path.
+    #[serde(rename = "b")]
+    B,
+    /// (c) P forward, D in an inner loop.
+    #[serde(rename = "c")]
+    C,
+}
+
+impl From<Pd2Structure> for PdStructure {
+    fn from(s: Pd2Structure) -> Self {
+        match s {
+            Pd2Structure::A => PdStructure::Forward,
+            Pd2Structure::B => PdStructure::Feedback,
+            Pd2Structure::C => PdStructure::InnerLoop,
+        }
+    }
+}
+
+/// Where the joint rates come from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum VelocitySource {
+    /// First-order filtered difference of the measured angles.
+    #[default]
+    FilteredDifference,
+    /// The true rates (for comparison).
+    Measured,
+}
+
+/// What the torque adds to the PD.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Pd2Feedforward {
+    /// `g(q0)`, the static torque of the linearisation pose (the linear design).
+    #[default]
+    Static,
+    /// `g(q)` at the measured pose; gains designed with `A2 = 0`.
+    Gravity,
+}
+
+/// Design parameters (SI units, rad). Defaults: the report's `ωn = 50 rad/s`, `ζ = 0.9`, structure (a).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Pd2Params {
+    /// Closed-loop natural frequency (rad/s, > 0).
+    pub wn_rad_s: f64,
+    /// Closed-loop damping ratio (> 0).
+    pub zeta: f64,
+    pub structure: Pd2Structure,
+    /// Pre-compensate the reference by `P = Kp⁻¹ A0 ωn²` (structures a and c; b's gain is already decoupling).
+    pub precompensator: bool,
+    /// Linearisation pose (rad); upright by default.
+    pub q0_rad: [f64; 6],
+    pub velocity: VelocitySource,
+    /// Time constant of the rate filter (s, >= 0; 0 = raw difference). Default 0.002.
+    pub velocity_filter_tau_s: f64,
+    pub feedforward: Pd2Feedforward,
+}
+
+impl Default for Pd2Params {
+    fn default() -> Self {
+        Pd2Params {
+            wn_rad_s: 50.0,
+            zeta: 0.9,
+            structure: Pd2Structure::A,
+            precompensator: false,
+            q0_rad: [0.0; 6],
+            velocity: VelocitySource::FilteredDifference,
+            velocity_filter_tau_s: 0.002,
+            feedforward: Pd2Feedforward::Static,
+        }
+    }
+}
+
+/// Why the design failed.
+#[derive(Debug, thiserror::Error)]
+pub enum Pd2DesignError {
+    #[error("second-order PD design: linearisation: {0}")]
+    Linearize(#[from] icub_dynamics::DynamicsError),
+    #[error("second-order PD design: {0}")]
+    Control(#[from] icub_control::ControlError),
+    #[error("second-order PD design: `{field}` = {value} is invalid ({expected})")]
+    Invalid { field: &'static str, value: f64, expected: &'static str },
+}
+
+fn to_matrix6(m: &DMatrix<f64>) -> Matrix6<f64> {
+    Matrix6::from_fn(|i, j| m[(i, j)])
+}
+
+/// The stage-1 controller as a [`Controller`] of the simulator.
+#[derive(Clone, Debug)]
+pub struct SecondOrderPd {
+    model: Model,
+    design: SecondOrderDesign,
+    structure: Pd2Structure,
+    kp: Matrix6<f64>,
+    kd: Matrix6<f64>,
+    /// The gain on `r̃`: `N` (a, c) or `ωn² A0` (b).
+    ref_gain: Matrix6<f64>,
+    q0: Vector6<f64>,
+    tau0: Vector6<f64>,
+    feedforward: Pd2Feedforward,
+    velocity: VelocitySource,
+    dt_s: f64,
+    alpha: f64,
+    /// Committed filter state: the last regular sample's angles and rate estimate.
+    prev_q: Option<Vector6<f64>>,
+    v: Vector6<f64>,
+    /// This period's candidate state, committed by `applied`.
+    pending: (Vector6<f64>, Vector6<f64>),
+    relabel_map: Matrix6<f64>,
+}
+
+impl SecondOrderPd {
+    /// Designs the controller for `model` at control period `dt_s` (s).
+    pub fn design(model: &Model, p: &Pd2Params, dt_s: f64) -> Result<Self, Pd2DesignError> {
+        let invalid = |field, value, expected| Err(Pd2DesignError::Invalid { field, value, expected });
+        if !(p.wn_rad_s.is_finite() && p.wn_rad_s > 0.0) {
+            return invalid("wn_rad_s", p.wn_rad_s, "> 0");
+        }
+        if !(p.zeta.is_finite() && p.zeta > 0.0) {
+            return invalid("zeta", p.zeta, "> 0");
+        }
+        if !(p.velocity_filter_tau_s.is_finite() && p.velocity_filter_tau_s >= 0.0) {
+            return invalid("velocity_filter_tau_s", p.velocity_filter_tau_s, ">= 0");
+        }
+        if !(dt_s.is_finite() && dt_s > 0.0) {
+            return invalid("dt_control_s", dt_s, "> 0");
+        }
+        let q0 = Vector6::from(p.q0_rad);
+        let lin = model.linearize(&q0)?;
+        let dm = |m: Matrix6<f64>| DMatrix::from_column_slice(6, 6, m.as_slice());
+        let a21 = match p.feedforward {
+            Pd2Feedforward::Static => dm(lin.a21()),
+            Pd2Feedforward::Gravity => DMatrix::zeros(6, 6),
+        };
+        let plant = SecondOrderPlant::from_state_space(&a21, &dm(lin.a22()), &dm(lin.b2()))?;
+        let design = second_order_pd(&plant, p.wn_rad_s, p.zeta)?;
+        let kp = to_matrix6(&design.kp);
+        let kd = to_matrix6(&design.kd);
+        let ref_gain = match p.structure {
+            Pd2Structure::B => to_matrix6(&plant.a0) * (p.wn_rad_s * p.wn_rad_s),
+            _ if p.precompensator => to_matrix6(&design.precompensator()?),
+            _ => Matrix6::identity(),
+        };
+        let alpha = if p.velocity_filter_tau_s > 0.0 { (-dt_s / p.velocity_filter_tau_s).exp() } else { 0.0 };
+        let relabel_map = Matrix6::from_fn(|i, j| {
+            let mut e = Vector6::zeros();
+            e[j] = 1.0;
+            relabel(&e)[i]
+        });
+        Ok(SecondOrderPd {
+            model: model.clone(),
+            design,
+            structure: p.structure,
+            kp,
+            kd,
+            ref_gain,
+            q0,
+            tau0: lin.tau0,
+            feedforward: p.feedforward,
+            velocity: p.velocity,
+            dt_s,
+            alpha,
+            prev_q: None,
+            v: Vector6::zeros(),
+            pending: (Vector6::zeros(), Vector6::zeros()),
+            relabel_map,
+        })
+    }
+
+    /// The continuous-time design (plant, gains, transfer matrices, poles).
+    pub fn second_order_design(&self) -> &SecondOrderDesign {
+        &self.design
+    }
+
+    /// The gains `Kp` (N m/rad) and `Kd` (N m s/rad).
+    pub fn gains(&self) -> (&Matrix6<f64>, &Matrix6<f64>) {
+        (&self.kp, &self.kd)
+    }
+
+    /// The gain on the reference deviation `r − q0` (module docs).
+    pub fn reference_gain(&self) -> &Matrix6<f64> {
+        &self.ref_gain
+    }
+
+    /// The current rate estimate (rad/s): the last committed one.
+    pub fn rate_estimate(&self) -> &Vector6<f64> {
+        &self.v
+    }
+}
+
+impl Controller for SecondOrderPd {
+    fn update(&mut self, _t_s: f64, y: &Measurement, r: &RefSample) -> Vector6<f64> {
+        let v = match self.velocity {
+            VelocitySource::Measured => y.qd,
+            VelocitySource::FilteredDifference => match self.prev_q {
+                Some(prev) => self.v * self.alpha + (y.q - prev) * ((1.0 - self.alpha) / self.dt_s),
+                None => Vector6::zeros(),
+            },
+        };
+        self.pending = (y.q, v);
+        let x = y.q - self.q0;
+        let rr = r.q - self.q0;
+        let u = match self.structure {
+            Pd2Structure::A => self.kp * (self.ref_gain * rr - x) + self.kd * (self.ref_gain * r.qd - v),
+            Pd2Structure::B => self.ref_gain * rr - self.kp * x - self.kd * v,
+            Pd2Structure::C => self.kp * (self.ref_gain * rr - x) - self.kd * v,
+        };
+        let ff = match self.feedforward {
+            Pd2Feedforward::Static => self.tau0,
+            Pd2Feedforward::Gravity => self.model.gravity(&y.q),
+        };
+        u + ff
+    }
+
+    fn applied(&mut self, _tau: &Vector6<f64>) {
+        let (q, v) = self.pending;
+        self.prev_q = Some(q);
+        self.v = v;
+    }
+
+    fn on_impact(&mut self, before: &Measurement, after: &Measurement) {
+        let v_before = match self.velocity {
+            VelocitySource::Measured => before.qd,
+            VelocitySource::FilteredDifference => self.v,
+        };
+        let v_after = match self.model.impact(&before.q, &v_before) {
+            Ok((_, v_after, _)) => v_after,
+            Err(_) => self.relabel_map * v_before,
+        };
+        self.v = v_after;
+        self.prev_q = Some(after.q);
+        self.pending = (after.q, v_after);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use icub_control::nalgebra::Complex;
+
+    #[test]
+    fn robot_poles_are_at_the_design_for_every_structure() {
+        let model = Model::icub();
+        for q0 in [[0.0; 6], [-0.098, -0.0081, 0.0905, -0.002, -0.1138, -0.053]] {
+            for structure in [Pd2Structure::A, Pd2Structure::B, Pd2Structure::C] {
+                let p = Pd2Params { structure, q0_rad: q0, ..Pd2Params::default() };
+                let c = SecondOrderPd::design(&model, &p, 1e-3).unwrap();
+                let d = c.second_order_design();
+                let [up, down] = d.designed_poles();
+                let poles = d.closed_loop_poles().unwrap();
+                assert_eq!(poles.len(), 12);
+                for s in &poles {
+                    let dist = (s - up).norm().min((s - down).norm());
+                    assert!(dist < 1e-6 * 50.0, "{structure:?}: pole {s} vs {up}");
+                }
+                // Closed-form and state-space transfer matrices agree on the robot too.
+                let s = Complex::new(0.0, 30.0);
+                let h = d.closed_loop_tf(structure.into(), s).unwrap();
+                let h_ss = d.closed_loop_tf_state_space(structure.into(), s).unwrap();
+                let scale = h.iter().map(|c| c.norm()).fold(0.0, f64::max);
+                assert!((h - h_ss).iter().all(|c| c.norm() < 1e-9 * scale));
+            }
+        }
+    }
+
+    #[test]
+    fn filtered_difference_follows_a_ramp() {
+        let model = Model::icub();
+        let mut c = SecondOrderPd::design(&model, &Pd2Params::default(), 1e-3).unwrap();
+        let rate = Vector6::from([0.1, -0.2, 0.3, 0.0, 0.5, -1.0]);
+        for k in 0..100 {
+            let y = Measurement { q: rate * (k as f64 * 1e-3), qd: Vector6::zeros() };
+            let tau = c.update(k as f64 * 1e-3, &y, &RefSample::default());
+            c.applied(&tau);
+        }
+        assert!((c.rate_estimate() - rate).amax() < 1e-9, "{}", c.rate_estimate());
+    }
+
+    fn run(f: impl FnOnce(&mut Pd2Params)) -> crate::record::Summary {
+        let mut s = crate::scenario::Scenario::builtin("fast_static_pd").unwrap();
+        match &mut s.controller {
+            crate::scenario::ControllerSpec::SecondOrderPd(p) => f(p),
+            other => panic!("fast_static_pd has {other:?}"),
+        }
+        s.run(None, &mut crate::record::NullRecorder).unwrap()
+    }
+
+    #[test]
+    fn fast_static_pd_completes_and_tracks() {
+        let s = run(|_| {});
+        assert_eq!(s.outcome, crate::record::Outcome::Completed, "{}", s.outcome);
+        assert!((s.duration_s - 1.5).abs() < 1e-9);
+        // Structure (a) without the pre-compensator keeps the steady-state error
+        // `(I − ωn⁻² A0⁻¹ A2)` gives: a few centiradians (report Figure 13).
+        for j in 0..6 {
+            assert!(s.rms_error_rad[j] < 0.05 && s.max_error_rad[j] < 0.07, "joint {j}: {}", s.rms_error_rad[j]);
+        }
+        // Torques against the limits are reported: the ideal-motor run exceeds them at the
+        // stance ankle and knee, at the reference's velocity jumps (report Figure 14).
+        assert!(s.torque_limit_nm[0].is_some());
+        assert!(s.peak_torque_nm[0] > s.torque_limit_nm[0].unwrap() && s.saturated_samples[0] > 0);
+        println!("fast_static_pd RMS {:?} peak {:?}", s.rms_error_rad.as_slice(), s.peak_torque_nm.as_slice());
+    }
+
+    #[test]
+    fn every_structure_and_option_runs() {
+        let a = run(|_| {});
+        let a_pre = run(|p| p.precompensator = true);
+        let b = run(|p| p.structure = Pd2Structure::B);
+        let c = run(|p| p.structure = Pd2Structure::C);
+        let c_pre = run(|p| {
+            p.structure = Pd2Structure::C;
+            p.precompensator = true
+        });
+        let grav = run(|p| p.feedforward = Pd2Feedforward::Gravity);
+        let meas = run(|p| p.velocity = VelocitySource::Measured);
+        let raw = run(|p| p.velocity_filter_tau_s = 0.0);
+        for s in [&a, &a_pre, &b, &c, &c_pre, &grav, &meas, &raw] {
+            assert_eq!(s.outcome, crate::record::Outcome::Completed);
+            assert!(s.max_error_rad.max() < 0.07, "{}", s.max_error_rad);
+        }
+        // The pre-compensator removes most of the static error.
+        assert!(a_pre.rms_error_rad.norm() < 0.2 * a.rms_error_rad.norm());
+        assert!(c_pre.rms_error_rad.norm() < 0.3 * c.rms_error_rad.norm());
+        // (b) with its torque pre-gain ωn² A0 is (c) with the pre-compensator.
+        assert!((b.rms_error_rad - c_pre.rms_error_rad).amax() < 1e-9);
+        // (b) and (c) have no reference derivative in the command: far lower torque peaks.
+        assert!(c.peak_torque_nm.max() < 0.5 * a.peak_torque_nm.max());
+        // Gravity feedforward removes the static error too.
+        assert!(grav.rms_error_rad.norm() < 0.2 * a.rms_error_rad.norm());
+    }
+
+    #[test]
+    fn invalid_parameters_are_named() {
+        let model = Model::icub();
+        let p = Pd2Params { zeta: 0.0, ..Pd2Params::default() };
+        let e = SecondOrderPd::design(&model, &p, 1e-3).unwrap_err().to_string();
+        assert!(e.contains("zeta"), "{e}");
+        let p = Pd2Params { velocity_filter_tau_s: -1.0, ..Pd2Params::default() };
+        let e = SecondOrderPd::design(&model, &p, 1e-3).unwrap_err().to_string();
+        assert!(e.contains("velocity_filter_tau_s"), "{e}");
+    }
+}
