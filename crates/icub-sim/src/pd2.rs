@@ -348,7 +348,21 @@ mod tests {
         // stance ankle and knee, at the reference's velocity jumps (report Figure 14).
         assert!(s.torque_limit_nm[0].is_some());
         assert!(s.peak_torque_nm[0] > s.torque_limit_nm[0].unwrap() && s.saturated_samples[0] > 0);
-        println!("fast_static_pd RMS {:?} peak {:?}", s.rms_error_rad.as_slice(), s.peak_torque_nm.as_slice());
+        // Mean |τ| per joint from the samples: the stance joints carry the static load.
+        let mut rec = crate::record::MemoryRecorder::default();
+        let scenario = crate::scenario::Scenario::builtin("fast_static_pd").unwrap();
+        assert_eq!(scenario.run(None, &mut rec).unwrap(), s);
+        let mean = rec.samples.iter().fold(Vector6::zeros(), |acc, x| acc + x.tau.abs()) / rec.samples.len() as f64;
+        for j in 0..6 {
+            assert!(mean[j] < s.peak_torque_nm[j], "joint {j}");
+        }
+        println!(
+            "fast_static_pd RMS {:?} max {:?} peak {:?} mean {:?}",
+            s.rms_error_rad.as_slice(),
+            s.max_error_rad.as_slice(),
+            s.peak_torque_nm.as_slice(),
+            mean.as_slice()
+        );
     }
 
     #[test]
