@@ -26,11 +26,17 @@
 //! Rates: `velocity = "filtered_difference"` (default) measures angles only,
 //! `v_k = α v_{k−1} + (1 − α)(q_k − q_{k−1})/T` with `α = exp(−T/τ_f)`
 //! (`τ_f = velocity_filter_tau_s`; 0 = the raw difference), `v = 0` at the
-//! first sample; `"measured"` uses the true rates, for comparison. At a
+//! first sample; `"observer"` is the reduced-order observer of eq. 235 on the
+//! model linearised at `q0` and discretised by zero-order hold (gravity
+//! stiffness included, fed the applied torque minus `g(q0)`; its error decays as
+//! `F^k`, `F = observer_pole · I`, on the linear plant), started at rest;
+//! `"measured"` uses the true rates, for comparison. At a
 //! touchdown the rate estimate is relabelled and reset by the model's impact
 //! map applied to it, as the LQR adapter does.
 
-use icub_control::{PdStructure, SecondOrderDesign, SecondOrderPlant, nalgebra::DMatrix, second_order_pd};
+use icub_control::{
+    PdStructure, SecondOrderDesign, SecondOrderPlant, c2d, nalgebra::DMatrix, reduced_observer, second_order_pd,
+};
 use icub_dynamics::nalgebra::{Matrix6, Vector6};
 use icub_dynamics::{Model, relabel};
 use serde::{Deserialize, Serialize};
@@ -70,6 +76,8 @@ pub enum VelocitySource {
     /// First-order filtered difference of the measured angles.
     #[default]
     FilteredDifference,
+    /// The reduced-order observer of eq. 235 (report section 7.2).
+    Observer,
     /// The true rates (for comparison).
     Measured,
 }
@@ -101,6 +109,8 @@ pub struct Pd2Params {
     pub velocity: VelocitySource,
     /// Time constant of the rate filter (s, >= 0; 0 = raw difference). Default 0.002.
     pub velocity_filter_tau_s: f64,
+    /// Observer eigenvalue, `F = observer_pole · I` (`velocity = "observer"`; report: 0.9).
+    pub observer_pole: f64,
     pub feedforward: Pd2Feedforward,
 }
 
@@ -114,6 +124,7 @@ impl Default for Pd2Params {
             q0_rad: [0.0; 6],
             velocity: VelocitySource::FilteredDifference,
             velocity_filter_tau_s: 0.002,
+            observer_pole: 0.9,
             feedforward: Pd2Feedforward::Static,
         }
     }
@@ -132,6 +143,17 @@ pub enum Pd2DesignError {
 
 fn to_matrix6(m: &DMatrix<f64>) -> Matrix6<f64> {
     Matrix6::from_fn(|i, j| m[(i, j)])
+}
+
+/// Eq. 235 at fixed size: `z(k+1) = F z + E x1 + H u`, `x̂2 = z + K x1`, `x1 = q − q0`, `u = τ − g(q0)`.
+#[derive(Clone, Debug)]
+struct Observer6 {
+    z: Vector6<f64>,
+    f: Matrix6<f64>,
+    e: Matrix6<f64>,
+    h: Matrix6<f64>,
+    k: Matrix6<f64>,
+    started: bool,
 }
 
 /// The stage-1 controller as a [`Controller`] of the simulator.
@@ -155,6 +177,8 @@ pub struct SecondOrderPd {
     v: Vector6<f64>,
     /// This period's candidate state, committed by `applied`.
     pending: (Vector6<f64>, Vector6<f64>),
+    /// The reduced-order observer (`velocity = "observer"`): state `z`, `F`, `E`, `H`, `K`.
+    observer: Option<Observer6>,
     relabel_map: Matrix6<f64>,
 }
 
@@ -174,8 +198,27 @@ impl SecondOrderPd {
         if !(dt_s.is_finite() && dt_s > 0.0) {
             return invalid("dt_control_s", dt_s, "> 0");
         }
+        if !(p.observer_pole.is_finite() && p.observer_pole.abs() < 1.0) {
+            return invalid("observer_pole", p.observer_pole, "|pole| < 1");
+        }
         let q0 = Vector6::from(p.q0_rad);
         let lin = model.linearize(&q0)?;
+        let observer = if p.velocity == VelocitySource::Observer {
+            let a = DMatrix::from_column_slice(12, 12, lin.a.as_slice());
+            let b = DMatrix::from_column_slice(12, 6, lin.b.as_slice());
+            let (phi, gamma) = c2d(&a, &b, dt_s)?;
+            let o = reduced_observer(&phi, &gamma, 6, &(DMatrix::identity(6, 6) * p.observer_pole))?;
+            Some(Observer6 {
+                z: Vector6::zeros(),
+                f: to_matrix6(&o.f),
+                e: to_matrix6(&o.e),
+                h: to_matrix6(&o.h),
+                k: to_matrix6(&o.k),
+                started: false,
+            })
+        } else {
+            None
+        };
         let dm = |m: Matrix6<f64>| DMatrix::from_column_slice(6, 6, m.as_slice());
         let a21 = match p.feedforward {
             Pd2Feedforward::Static => dm(lin.a21()),
@@ -212,6 +255,7 @@ impl SecondOrderPd {
             prev_q: None,
             v: Vector6::zeros(),
             pending: (Vector6::zeros(), Vector6::zeros()),
+            observer,
             relabel_map,
         })
     }
@@ -241,6 +285,16 @@ impl Controller for SecondOrderPd {
     fn update(&mut self, _t_s: f64, y: &Measurement, r: &RefSample) -> Vector6<f64> {
         let v = match self.velocity {
             VelocitySource::Measured => y.qd,
+            VelocitySource::Observer => {
+                let x1 = y.q - self.q0;
+                let o = self.observer.as_mut().expect("observer designed");
+                if !o.started {
+                    // Start the estimate at rest (no start-up kick).
+                    o.z = -(o.k * x1);
+                    o.started = true;
+                }
+                o.z + o.k * x1
+            }
             VelocitySource::FilteredDifference => match self.prev_q {
                 Some(prev) => self.v * self.alpha + (y.q - prev) * ((1.0 - self.alpha) / self.dt_s),
                 None => Vector6::zeros(),
@@ -261,16 +315,20 @@ impl Controller for SecondOrderPd {
         u + ff
     }
 
-    fn applied(&mut self, _tau: &Vector6<f64>) {
+    fn applied(&mut self, tau: &Vector6<f64>) {
         let (q, v) = self.pending;
         self.prev_q = Some(q);
         self.v = v;
+        if let Some(o) = self.observer.as_mut() {
+            let x1 = q - self.q0;
+            o.z = o.f * o.z + o.e * x1 + o.h * (tau - self.tau0);
+        }
     }
 
     fn on_impact(&mut self, before: &Measurement, after: &Measurement) {
         let v_before = match self.velocity {
             VelocitySource::Measured => before.qd,
-            VelocitySource::FilteredDifference => self.v,
+            VelocitySource::FilteredDifference | VelocitySource::Observer => self.v,
         };
         let v_after = match self.model.impact(&before.q, &v_before) {
             Ok((_, v_after, _)) => v_after,
@@ -279,6 +337,10 @@ impl Controller for SecondOrderPd {
         self.v = v_after;
         self.prev_q = Some(after.q);
         self.pending = (after.q, v_after);
+        if let Some(o) = self.observer.as_mut() {
+            // Carry the estimate through the relabelling: x̂2 = z + K x1 = v_after.
+            o.z = v_after - o.k * (after.q - self.q0);
+        }
     }
 }
 
@@ -310,6 +372,32 @@ mod tests {
                 assert!((h - h_ss).iter().all(|c| c.norm() < 1e-9 * scale));
             }
         }
+    }
+
+    #[test]
+    fn sampled_loop_on_the_linear_plant_keeps_wn_and_zeta() {
+        // ZOH plant at 1 ms with the PD's state feedback (true rates): the same for a, b, c.
+        let model = Model::icub();
+        let c = SecondOrderPd::design(&model, &Pd2Params::default(), 1e-3).unwrap();
+        let lin = model.linearize(&Vector6::zeros()).unwrap();
+        let a = DMatrix::from_column_slice(12, 12, lin.a.as_slice());
+        let b = DMatrix::from_column_slice(12, 6, lin.b.as_slice());
+        let (phi, gamma) = c2d(&a, &b, 1e-3).unwrap();
+        let d = c.second_order_design();
+        let mut k = DMatrix::zeros(6, 12);
+        k.view_mut((0, 0), (6, 6)).copy_from(&d.kp);
+        k.view_mut((0, 6), (6, 6)).copy_from(&d.kd);
+        let phi_cl = phi - gamma * k;
+        // The hold delays the loop by about T/2: wn rises by about 2 %, zeta barely moves.
+        let (mut dw, mut dz) = (0.0_f64, 0.0_f64);
+        for z in phi_cl.complex_eigenvalues().iter() {
+            let s = z.ln() / 1e-3;
+            let (wn, zeta) = (s.norm(), -s.re / s.norm());
+            assert!((wn - 50.0).abs() < 1.5 && (zeta - 0.9).abs() < 0.02, "z = {z}: wn {wn}, zeta {zeta}");
+            dw = dw.max((wn - 50.0).abs());
+            dz = dz.max((zeta - 0.9).abs());
+        }
+        println!("sampled loop: max |wn - 50| = {dw:.3} rad/s, max |zeta - 0.9| = {dz:.4}");
     }
 
     #[test]
@@ -378,7 +466,8 @@ mod tests {
         let grav = run(|p| p.feedforward = Pd2Feedforward::Gravity);
         let meas = run(|p| p.velocity = VelocitySource::Measured);
         let raw = run(|p| p.velocity_filter_tau_s = 0.0);
-        for s in [&a, &a_pre, &b, &c, &c_pre, &grav, &meas, &raw] {
+        let obs = run(|p| p.velocity = VelocitySource::Observer);
+        for s in [&a, &a_pre, &b, &c, &c_pre, &grav, &meas, &raw, &obs] {
             assert_eq!(s.outcome, crate::record::Outcome::Completed);
             assert!(s.max_error_rad.max() < 0.07, "{}", s.max_error_rad);
         }
