@@ -6,6 +6,9 @@
 //! - `c2d_12`: zero-order hold of that 12-state, 6-input plant at 1 ms.
 //! - `control_step_lqr`: one 1 ms control-loop step of the runtime controller
 //!   (observer + control law + integrator), 6 joints.
+//! - `control_step_pd`: one 1 ms step of the second-order PD of report 8.2
+//!   (`icub_sim::pd2::SecondOrderPd`, structure (a), filtered-difference
+//!   rates, static feedforward): `update` then `applied`, 6 × 6 gain matrices.
 
 use std::hint::black_box;
 
@@ -14,6 +17,8 @@ use icub_control::{
     IntegralLqrController, IntegralWeights, augment, c2d, dare, integral_lqr, reduced_observer_default,
 };
 use icub_dynamics::{Model, nalgebra::DMatrix, nalgebra::SVector, nalgebra::Vector6};
+use icub_sim::pd2::{Pd2Params, SecondOrderPd};
+use icub_sim::{Controller, Measurement, RefSample};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -62,6 +67,20 @@ fn bench_control(c: &mut Criterion) {
             k = (k + 1) & 255;
             let (x1, r, uff) = &samples[k];
             black_box(ctl.step(black_box(x1), black_box(r), black_box(uff)))
+        })
+    });
+
+    let mut pd = SecondOrderPd::design(&Model::icub(), &Pd2Params::default(), dt).unwrap();
+    let mut k = 0usize;
+    g.bench_function("control_step_pd", |bch| {
+        bch.iter(|| {
+            k = (k + 1) & 255;
+            let (q, r, _) = &samples[k];
+            let y = Measurement { q: *q, qd: Vector6::zeros() };
+            let rs = RefSample { q: *r, ..RefSample::default() };
+            let tau = pd.update(0.0, black_box(&y), black_box(&rs));
+            pd.applied(&tau);
+            black_box(tau)
         })
     });
     g.finish();
