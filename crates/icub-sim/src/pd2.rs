@@ -375,6 +375,39 @@ mod tests {
     }
 
     #[test]
+    fn robot_frequency_response_and_static_coupling() {
+        let model = Model::icub();
+        let c = SecondOrderPd::design(&model, &Pd2Params::default(), 1e-3).unwrap();
+        let d = c.second_order_design();
+        let p = d.precompensator().unwrap();
+        // DC gain of (a) and (c): I − ωn⁻² A0⁻¹ A2 — the static error and coupling on the robot.
+        let dc = d.dc_gain(PdStructure::Forward).unwrap();
+        let dev = (&dc - DMatrix::identity(6, 6)).amax();
+        assert!(dev > 1e-3 && dev < 2.0, "{dev}");
+        println!("robot upright: max |H_a(0) − I| = {dev:.4}; H_a(0) diagonal {:?}", dc.diagonal().as_slice());
+        for w in [1.0, 10.0, 50.0, 100.0] {
+            let ha = d.frequency_response(PdStructure::Forward, w).unwrap();
+            let hc = d.frequency_response(PdStructure::InnerLoop, w).unwrap();
+            let hcp = &hc * p.map(|v| Complex::new(v, 0.0));
+            let s = Complex::new(0.0, w);
+            let ideal = 2500.0 / (s * s + s * 90.0 + 2500.0);
+            for i in 0..6 {
+                for j in 0..6 {
+                    let target = if i == j { ideal } else { Complex::new(0.0, 0.0) };
+                    assert!((hcp[(i, j)] - target).norm() < 1e-9, "H_c P at {w}: ({i}, {j})");
+                }
+            }
+            let mag = |h: &DMatrix<Complex<f64>>| (0..6).map(|i| h[(i, i)].norm()).fold(0.0, f64::max);
+            println!(
+                "w = {w:>5}: max |H_a,ii| = {:.3}, max |H_c,ii| = {:.3}, |H_c P| = {:.3}",
+                mag(&ha),
+                mag(&hc),
+                ideal.norm()
+            );
+        }
+    }
+
+    #[test]
     fn sampled_loop_on_the_linear_plant_keeps_wn_and_zeta() {
         // ZOH plant at 1 ms with the PD's state feedback (true rates): the same for a, b, c.
         let model = Model::icub();
