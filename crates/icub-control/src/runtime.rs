@@ -184,7 +184,8 @@ impl<const N: usize, const M: usize> IntegralLqrController<N, M> {
         &self.z
     }
 
-    /// The filtered reference `r_f` (N), in the caller's coordinates (operating point added back).
+    /// The filtered reference `r_f` (N) of the last advanced sample, in the caller's
+    /// coordinates (operating point added back).
     pub fn filtered_reference(&self) -> SVector<f64, N> {
         self.rf + self.x1_op
     }
@@ -213,23 +214,17 @@ impl<const N: usize, const M: usize> IntegralLqrController<N, M> {
     }
 
     /// Computes `u(k)` (M) from the measured positions `x1` (N), the reference `r` (N)
-    /// and the feedforward `u_ff` (M; zeros for none), without advancing the state;
-    /// follow with [`Self::advance`]. Allocation-free.
+    /// and the feedforward `u_ff` (M; zeros for none), without advancing the state
+    /// (calling it again for the same sample gives the same `u`); follow with
+    /// [`Self::advance`]. Allocation-free.
     #[inline]
     pub fn control(&mut self, x1: &SVector<f64, N>, r: &SVector<f64, N>, u_ff: &SVector<f64, M>) -> SVector<f64, M> {
         let x1d = x1 - self.x1_op;
         let rd = r - self.x1_op;
-        let rf = if self.prefilter {
-            if !self.rf_started {
-                self.rf = rd;
-                self.rf_started = true;
-            } else {
-                self.rf += self.alpha.component_mul(&(rd - self.rf));
-            }
-            self.rf
-        } else {
-            rd
-        };
+        // The prefilter state is committed by `advance`, so `control` can be called again
+        // for the same sample with the same result.
+        let rf =
+            if self.prefilter && self.rf_started { self.rf + self.alpha.component_mul(&(rd - self.rf)) } else { rd };
         let x2_hat = self.z + self.k_obs * x1d;
         let u = self.lff * rf - self.l2 * self.xa - self.l11 * x1d - self.l12 * x2_hat + u_ff;
         self.last_x1 = x1d;
@@ -243,6 +238,10 @@ impl<const N: usize, const M: usize> IntegralLqrController<N, M> {
     #[inline]
     pub fn advance(&mut self, u_applied: &SVector<f64, M>) {
         let u_obs = if self.observer_sees_feedforward { *u_applied } else { u_applied - self.last_uff };
+        if self.prefilter {
+            self.rf = self.last_rf;
+            self.rf_started = true;
+        }
         self.xa += self.last_rf - self.last_x1;
         self.z = self.f * self.z + self.e * self.last_x1 + self.h * u_obs;
     }

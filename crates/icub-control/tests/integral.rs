@@ -232,3 +232,35 @@ fn design_argument_errors() {
         ControlError::DimensionMismatch { arg: "observer.f", .. }
     ));
 }
+
+#[test]
+fn control_is_repeatable_until_advance() {
+    let (a, b) = common::double_integrators(2);
+    let dt = 1e-3;
+    let (phi, gamma) = c2d(&a, &b, dt).unwrap();
+    let lqr = integral_lqr(&phi, &gamma, 2, &toy_weights(2)).unwrap();
+    let obs = reduced_observer_default(&phi, &gamma, 2).unwrap();
+    let mut ctl = IntegralLqrController::<2, 2>::new(&lqr, &obs)
+        .unwrap()
+        .with_prefilter(&SVector::from([0.02, 0.0]), dt)
+        .unwrap();
+    let mut stepped = ctl.clone();
+    let uff = SVector::from([0.5, -0.5]);
+    for k in 0..20 {
+        let x1 = SVector::from([0.01 * k as f64, -0.02]);
+        let r = SVector::from([0.3, 0.1 * (k % 3) as f64]);
+        let u1 = ctl.control(&x1, &r, &uff);
+        let u2 = ctl.control(&x1, &r, &uff);
+        assert_eq!(u1, u2);
+        // Clipping: the observer is advanced with what was applied.
+        let applied = u1.map(|v| v.clamp(-50.0, 50.0));
+        ctl.advance(&applied);
+        let u3 = stepped.step(&x1, &r, &uff);
+        assert_eq!(u1, u3);
+        if applied == u1 {
+            assert_eq!(ctl, stepped);
+        } else {
+            stepped = ctl.clone();
+        }
+    }
+}
