@@ -13,9 +13,12 @@ use icub_sim::gait::{StepGait, StepParams};
 use icub_sim::log::{self, CsvRecorder, McapOptions, McapRecorder, RunLog, TOPICS, read_mcap};
 use icub_sim::{Controller, JointPd, MemoryRecorder, Outcome, Recorder, Sample, SimOptions, Summary, simulate};
 
-/// A fresh directory for one test under cargo's per-target temporary directory.
+/// A fresh directory for one test under cargo's per-target temporary directory,
+/// per process, so concurrent test runs on one machine cannot clobber each other.
 fn tmp_dir(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("icub-sim-log-tests").join(name);
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("icub-sim-log-tests-{}", std::process::id()))
+        .join(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
