@@ -7,6 +7,7 @@
 
 pub mod balance;
 pub mod controller;
+pub mod feasibility;
 pub mod gait;
 pub mod integrator;
 pub mod log;

@@ -477,6 +477,15 @@ mod tests {
         for j in 0..6 {
             assert!(mean[j] < s.peak_torque_nm[j], "joint {j}");
         }
+        // With the ground on: the swing foot and the stance foot's contact (crate::feasibility).
+        let g = crate::feasibility::ground_feasibility(&Model::icub(), &rec.samples, 0.8);
+        assert_eq!(g.samples, rec.samples.len());
+        assert!(g.min_swing_ankle_m.is_finite() && g.cop_min_m <= g.cop_max_m);
+        // Not possible with the ground on: the swing foot scuffs at set point 7 (t = 0.6 s, where
+        // Table 1 itself touches the ground), and the torque spikes throw the centre of pressure off the sole.
+        assert!(g.swing_below_ground_intervals_s.iter().any(|&(a, b)| a <= 0.6 && b >= 0.6), "{g:?}");
+        assert!(g.cop_outside_samples > 0 && !g.feasible());
+        println!("fast_static_pd with the ground on: {g:?}, feasible {}", g.feasible());
         println!(
             "fast_static_pd RMS {:?} max {:?} peak {:?} mean {:?}",
             s.rms_error_rad.as_slice(),
