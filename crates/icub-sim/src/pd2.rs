@@ -177,6 +177,8 @@ pub struct SecondOrderPd {
     v: Vector6<f64>,
     /// This period's candidate state, committed by `applied`.
     pending: (Vector6<f64>, Vector6<f64>),
+    /// Set by a touchdown: the next `update` uses the impact-map estimate as it is.
+    just_impacted: bool,
     /// The reduced-order observer (`velocity = "observer"`): state `z`, `F`, `E`, `H`, `K`.
     observer: Option<Observer6>,
     relabel_map: Matrix6<f64>,
@@ -255,6 +257,7 @@ impl SecondOrderPd {
             prev_q: None,
             v: Vector6::zeros(),
             pending: (Vector6::zeros(), Vector6::zeros()),
+            just_impacted: false,
             observer,
             relabel_map,
         })
@@ -295,6 +298,7 @@ impl Controller for SecondOrderPd {
                 }
                 o.z + o.k * x1
             }
+            VelocitySource::FilteredDifference if self.just_impacted => self.v,
             VelocitySource::FilteredDifference => match self.prev_q {
                 Some(prev) => self.v * self.alpha + (y.q - prev) * ((1.0 - self.alpha) / self.dt_s),
                 None => Vector6::zeros(),
@@ -319,6 +323,7 @@ impl Controller for SecondOrderPd {
         let (q, v) = self.pending;
         self.prev_q = Some(q);
         self.v = v;
+        self.just_impacted = false;
         if let Some(o) = self.observer.as_mut() {
             let x1 = q - self.q0;
             o.z = o.f * o.z + o.e * x1 + o.h * (tau - self.tau0);
@@ -337,6 +342,7 @@ impl Controller for SecondOrderPd {
         self.v = v_after;
         self.prev_q = Some(after.q);
         self.pending = (after.q, v_after);
+        self.just_impacted = true;
         if let Some(o) = self.observer.as_mut() {
             // Carry the estimate through the relabelling: x̂2 = z + K x1 = v_after.
             o.z = v_after - o.k * (after.q - self.q0);
@@ -522,6 +528,42 @@ mod tests {
         assert!(c.peak_torque_nm.max() < 0.5 * a.peak_torque_nm.max());
         // Gravity feedforward removes the static error too.
         assert!(grav.rms_error_rad.norm() < 0.2 * a.rms_error_rad.norm());
+    }
+
+    #[test]
+    fn walks_the_table_gait_on_the_ground_through_impacts() {
+        // static_walk_lqr's gait (Table 2 timing, quintic, clearance) on the ground, three steps,
+        // with structure (c), gravity feedforward, wn = 20 rad/s and filtered-difference rates.
+        let mut s = crate::scenario::Scenario::builtin("static_walk_lqr").unwrap();
+        let p = Pd2Params {
+            structure: Pd2Structure::C,
+            feedforward: Pd2Feedforward::Gravity,
+            wn_rad_s: 20.0,
+            ..Pd2Params::default()
+        };
+        s.controller = crate::scenario::ControllerSpec::SecondOrderPd(Box::new(p));
+        let sum = s.run(None, &mut crate::record::NullRecorder).unwrap();
+        assert_eq!(sum.outcome, crate::record::Outcome::Completed, "{}", sum.outcome);
+        assert_eq!(sum.steps, 3);
+        assert!(sum.distance_m > 0.25, "{}", sum.distance_m);
+    }
+
+    #[test]
+    fn scenario_keys_are_strict() {
+        let text = crate::scenario::BUILTIN.iter().find(|(n, _)| *n == "fast_static_pd").unwrap().1;
+        let bad = text.replace("zeta = 0.9", "zeta = 0.9\nzetta = 1.0");
+        let msg = crate::scenario::Scenario::from_toml_str(&bad, "x.toml").unwrap_err().to_string();
+        assert!(msg.contains("zetta"), "{msg}");
+        let bad = text.replace("structure = \"a\"", "structure = \"d\"");
+        let msg = crate::scenario::Scenario::from_toml_str(&bad, "x.toml").unwrap_err().to_string();
+        assert!(msg.contains("unknown variant `d`"), "{msg}");
+        let bad = text.replace("zeta = 0.9", "zeta = -0.9");
+        let msg = crate::scenario::Scenario::from_toml_str(&bad, "x.toml")
+            .unwrap()
+            .run(None, &mut crate::record::NullRecorder)
+            .unwrap_err()
+            .to_string();
+        assert!(msg.contains("zeta") && msg.contains("fast_static_pd"), "{msg}");
     }
 
     #[test]
