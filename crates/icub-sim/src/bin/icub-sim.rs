@@ -72,7 +72,7 @@ fn main() -> ExitCode {
         Some(Command::Scenarios) => {
             for (name, _) in BUILTIN {
                 let s = Scenario::builtin(name).expect("built-in scenarios parse");
-                println!("{name:<14} {}", s.description);
+                println!("{name:<16} {}", s.description);
             }
             Ok(())
         }
