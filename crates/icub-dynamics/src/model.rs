@@ -204,31 +204,25 @@ impl Model {
     /// Joint positions (m) in the stance-ankle frame, rows `[x, z]`: stance
     /// ankle, stance knee, hip, waist, swing knee, swing ankle.
     pub fn joint_positions(&self, q: &Vector6<f64>) -> [Vector2<f64>; 6] {
+        self.joints_from_trig(&self.tree.trig(q))
+    }
+
+    /// [`Model::joint_positions`] and [`Model::com`] together, sharing their trigonometry.
+    pub fn posture(&self, q: &Vector6<f64>) -> Posture {
         let tr = self.tree.trig(q);
-        let prox = self.tree.proximal_points(&tr);
+        Posture { joints: self.joints_from_trig(&tr), com_m: self.tree.mass_moment(&tr).0 / self.total_mass_kg }
+    }
+
+    fn joints_from_trig(&self, tr: &Trig<NJ>) -> [Vector2<f64>; 6] {
+        let prox = self.tree.proximal_points(tr);
         [
             prox[link::STANCE_SHANK],
             prox[link::STANCE_THIGH],
             prox[link::PELVIS],
             prox[link::TRUNK],
             prox[link::SWING_SHANK],
-            self.tree.distal_point(&tr, link::SWING_SHANK),
+            self.tree.distal_point(tr, link::SWING_SHANK),
         ]
-    }
-
-    /// [`Model::joint_positions`] and [`Model::com`] together, sharing their trigonometry.
-    pub fn posture(&self, q: &Vector6<f64>) -> Posture {
-        let tr = self.tree.trig(q);
-        let prox = self.tree.proximal_points(&tr);
-        let joints = [
-            prox[link::STANCE_SHANK],
-            prox[link::STANCE_THIGH],
-            prox[link::PELVIS],
-            prox[link::TRUNK],
-            prox[link::SWING_SHANK],
-            self.tree.distal_point(&tr, link::SWING_SHANK),
-        ];
-        Posture { joints, com_m: self.tree.mass_moment(&tr).0 / self.total_mass_kg }
     }
 
     /// CoM positions of the six links (m); link 6's includes the swing foot point mass.

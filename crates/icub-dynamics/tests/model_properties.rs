@@ -280,3 +280,12 @@ fn non_finite_inputs_are_named() {
     assert!(msg.contains("tau"), "{msg}");
     assert!(model.impact(&bad, &z).is_err());
 }
+
+#[test]
+fn posture_equals_joint_positions_and_com() {
+    let model = Model::icub();
+    let q = Vector6::new(0.1, -0.4, 0.3, -0.2, 0.5, -0.7);
+    let p = model.posture(&q);
+    assert_eq!(p.joints, model.joint_positions(&q));
+    assert_eq!(p.com_m, model.com(&q));
+}
