@@ -92,15 +92,7 @@ pub struct IntegralLqr {
 
 fn check_plant(phi: &DMatrix<f64>, gamma: &DMatrix<f64>, n1: usize) -> Result<(usize, usize)> {
     let n = check::square("phi", phi)?;
-    if gamma.nrows() != n {
-        return Err(ControlError::DimensionMismatch {
-            arg: "gamma",
-            expected_rows: n,
-            expected_cols: gamma.ncols(),
-            got_rows: gamma.nrows(),
-            got_cols: gamma.ncols(),
-        });
-    }
+    check::shape("gamma", gamma, n, gamma.ncols())?;
     check::finite("phi", phi)?;
     check::finite("gamma", gamma)?;
     if n1 == 0 || n1 > n {

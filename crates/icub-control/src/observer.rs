@@ -78,15 +78,7 @@ pub fn reduced_observer(
     f: &DMatrix<f64>,
 ) -> Result<ReducedObserver> {
     let n = check::square("phi", phi)?;
-    if gamma.nrows() != n {
-        return Err(ControlError::DimensionMismatch {
-            arg: "gamma",
-            expected_rows: n,
-            expected_cols: gamma.ncols(),
-            got_rows: gamma.nrows(),
-            got_cols: gamma.ncols(),
-        });
-    }
+    check::shape("gamma", gamma, n, gamma.ncols())?;
     check::finite("phi", phi)?;
     check::finite("gamma", gamma)?;
     if n1 == 0 || 2 * n1 != n {

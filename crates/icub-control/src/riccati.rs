@@ -180,15 +180,7 @@ fn min_sym_eigenvalue(m: MatRef<'_, f64>) -> Result<f64> {
 /// Validates the arguments of the DARE; returns (n, m).
 fn validate(a: &DMatrix<f64>, b: &DMatrix<f64>, q: &DMatrix<f64>, r: &DMatrix<f64>) -> Result<(usize, usize)> {
     let n = check::square("a", a)?;
-    if b.nrows() != n {
-        return Err(ControlError::DimensionMismatch {
-            arg: "b",
-            expected_rows: n,
-            expected_cols: b.ncols(),
-            got_rows: b.nrows(),
-            got_cols: b.ncols(),
-        });
-    }
+    check::shape("b", b, n, b.ncols())?;
     let m = b.ncols();
     check::shape("q", q, n, n)?;
     check::shape("r", r, m, m)?;

@@ -125,15 +125,7 @@ fn expm_unchecked(a: &DMatrix<f64>, n: usize) -> Result<DMatrix<f64>> {
 /// `a` not square, `b` with a row count other than n, `dt_s <= 0` or not finite.
 pub fn c2d(a: &DMatrix<f64>, b: &DMatrix<f64>, dt_s: f64) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
     let n = check::square("a", a)?;
-    if b.nrows() != n {
-        return Err(ControlError::DimensionMismatch {
-            arg: "b",
-            expected_rows: n,
-            expected_cols: b.ncols(),
-            got_rows: b.nrows(),
-            got_cols: b.ncols(),
-        });
-    }
+    check::shape("b", b, n, b.ncols())?;
     check::finite("a", a)?;
     check::finite("b", b)?;
     check::positive_scalar("dt_s", dt_s)?;
