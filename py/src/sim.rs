@@ -1,11 +1,12 @@
 //! Binding of the simulator: `simulate(scenario)` (SPEC section 4). Conversion,
 //! dispatch and error mapping only; the run itself releases the GIL.
 
+use icub_sim::log::{McapRecorder, validity_name};
 use icub_sim::record::{MemoryRecorder, Outcome, Sample};
-use icub_sim::scenario::{Scenario, ScenarioError};
+use icub_sim::scenario::{BUILTIN, Scenario, ScenarioError};
 use numpy::prelude::*;
 use numpy::{PyArray1, PyArray2};
-use pyo3::exceptions::PyTypeError;
+use pyo3::exceptions::{PyOSError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 
@@ -42,15 +43,24 @@ fn six(v: &icub_dynamics::nalgebra::Vector6<f64>) -> [f64; 6] {
 /// - ``com`` (n, 2) world COM, m; ``ground_reaction`` (n, 2), N; ``cop`` (n,), m (NaN if unloaded);
 /// - ``stance_ankle_x`` (n,), m;
 /// - ``impacts``: a list of dicts (``t``, ``step``, ``impulse`` (2,), ``step_length``,
-///   ``q_minus``, ``qd_minus``, ``q_plus``, ``qd_plus`` (6,), ``validity``);
+///   ``q_minus``, ``qd_minus``, ``q_plus``, ``qd_plus`` (6,), ``validity`` (``valid``,
+///   ``pulls``, ``slips`` or ``no_lift_off``), ``kinetic_before_j``, ``kinetic_after_j``);
 /// - ``summary``: a dict (``outcome``, ``outcome_text``, ``steps``, ``duration_s``,
 ///   ``distance_m``, ``rms_error_rad``, ``max_error_rad``, ``peak_torque_nm`` (6,),
 ///   ``torque_limit_nm`` (6 floats, NaN = none), ``saturated_samples`` (6,),
 ///   ``min_balance_margin_m`` (float or None)).
 ///
+/// ``mcap``: also write the run's MCAP log to this path, as the ``icub-sim`` CLI
+/// does (``OSError`` if it cannot be created).
+///
 /// Raises ``icub_walk.ScenarioError`` (a ``ValueError``) naming the key for a bad scenario.
 #[pyfunction]
-pub fn simulate<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+#[pyo3(signature = (scenario, *, mcap = None))]
+pub fn simulate<'py>(
+    py: Python<'py>,
+    scenario: &Bound<'py, PyAny>,
+    mcap: Option<std::path::PathBuf>,
+) -> PyResult<Bound<'py, PyDict>> {
     let (sc, base) = if let Ok(s) = scenario.cast::<PyString>() {
         let name: String = s.extract()?;
         let (sc, path) = py.detach(|| Scenario::load(&name)).map_err(|e| scenario_error(py, &e))?;
@@ -69,10 +79,20 @@ pub fn simulate<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<
             scenario.get_type().name()?
         )));
     };
+    let log = match mcap {
+        Some(path) => {
+            Some(py.detach(|| McapRecorder::create(&path)).map_err(|e| PyOSError::new_err(format!("mcap: {e}")))?)
+        }
+        None => None,
+    };
     let (summary, rec) = py
         .detach(|| {
             let mut rec = MemoryRecorder::default();
-            sc.run(base.as_deref(), &mut rec).map(|s| (s, rec))
+            match log {
+                Some(log) => sc.run(base.as_deref(), &mut (&mut rec, log)),
+                None => sc.run(base.as_deref(), &mut rec),
+            }
+            .map(|s| (s, rec))
         })
         .map_err(|e: ScenarioError| scenario_error(py, &e))?;
     let s = &rec.samples;
@@ -102,7 +122,9 @@ pub fn simulate<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<
         d.set_item("qd_minus", PyArray1::from_vec(py, six(&e.qd_minus).to_vec()))?;
         d.set_item("q_plus", PyArray1::from_vec(py, six(&e.q_plus).to_vec()))?;
         d.set_item("qd_plus", PyArray1::from_vec(py, six(&e.qd_plus).to_vec()))?;
-        d.set_item("validity", format!("{:?}", e.validity).to_lowercase())?;
+        d.set_item("validity", validity_name(e.validity))?;
+        d.set_item("kinetic_before_j", e.kinetic_before_j)?;
+        d.set_item("kinetic_after_j", e.kinetic_after_j)?;
         impacts.append(d)?;
     }
     out.set_item("impacts", impacts)?;
@@ -126,6 +148,32 @@ pub fn simulate<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<
     Ok(out)
 }
 
+/// The built-in scenarios as ``(name, description)`` pairs, the default (``walk_pd``) first.
+///
+/// Raises ``icub_walk.ScenarioError`` if a built-in scenario does not parse.
+#[pyfunction]
+pub fn scenarios(py: Python<'_>) -> PyResult<Vec<(String, String)>> {
+    BUILTIN
+        .iter()
+        .map(|(name, _)| Scenario::builtin(name).map(|s| (s.name, s.description)).map_err(|e| scenario_error(py, &e)))
+        .collect()
+}
+
+/// A scenario (a built-in name or a path to a ``.toml`` file) as a new dict with
+/// the layout ``simulate`` takes, every default filled in: change a field and
+/// pass the dict to ``simulate``.
+///
+/// Raises ``icub_walk.ScenarioError`` (a ``ValueError``) for an unknown name or a bad file.
+#[pyfunction]
+pub fn scenario<'py>(py: Python<'py>, name: std::path::PathBuf) -> PyResult<Bound<'py, PyAny>> {
+    let name = name.to_string_lossy().into_owned();
+    let (sc, _) = py.detach(|| Scenario::load(&name)).map_err(|e| scenario_error(py, &e))?;
+    let text = serde_json::to_string(&sc).map_err(|e| PyValueError::new_err(format!("scenario `{name}`: {e}")))?;
+    py.import("json")?.call_method1("loads", (text,))
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(simulate, m)?)
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(scenarios, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario, m)?)
 }

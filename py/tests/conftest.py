@@ -1,6 +1,9 @@
 """Shared fixtures of the icub_walk tests. Every random draw is seeded."""
 
 import json
+import os
+import shutil
+import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -39,3 +42,18 @@ def write_params(tmp_path: Path, params: dict, name: str = "params.json") -> Pat
     path = tmp_path / name
     path.write_text(json.dumps(params))
     return path
+
+
+@pytest.fixture(scope="session")
+def icub_sim() -> Path:
+    """The ``icub-sim`` CLI, built in release mode from this checkout (cargo reuses the build).
+
+    Without cargo, an existing ``target/release/icub-sim`` is used; with neither the
+    tests that compare against the CLI are skipped."""
+    exe = REPO / "target" / "release" / ("icub-sim.exe" if os.name == "nt" else "icub-sim")
+    cargo = shutil.which("cargo")
+    if cargo:
+        subprocess.run([cargo, "build", "--release", "-p", "icub-sim", "--bin", "icub-sim"], cwd=REPO, check=True)
+    elif not exe.exists():
+        pytest.skip("cargo is not installed and target/release/icub-sim is missing: cannot run the CLI")
+    return exe

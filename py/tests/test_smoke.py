@@ -18,8 +18,15 @@ def test_exception_tree():
     assert issubclass(iw.ParameterError, ValueError)
     assert issubclass(iw.DynamicsError, iw.IcubWalkError)
     assert not issubclass(iw.DynamicsError, ValueError)
-    for cls in (iw.IcubWalkError, iw.ParameterError, iw.DynamicsError):
+    for cls in (iw.ControlError, iw.ScenarioError, iw.LogError):
+        assert issubclass(cls, iw.IcubWalkError) and issubclass(cls, ValueError), cls
+    errors = [v for v in vars(iw).values() if isinstance(v, type) and issubclass(v, BaseException)]
+    assert sorted(c.__name__ for c in errors) == sorted(
+        ["IcubWalkError", "ParameterError", "DynamicsError", "ControlError", "ScenarioError", "LogError"]
+    )
+    for cls in errors:
         assert cls.__module__ == "icub_walk"
+        assert cls.__name__ in iw.__all__
 
 
 def test_public_names():

@@ -19,29 +19,42 @@ Control design (``icub-control``): ``c2d(A, B, dt) -> (Phi, Gamma)``
 (zero-order hold) and ``dlqr(A, B, Q, R) -> (K, S, E)`` (discrete LQR,
 python-control's meaning: ``u = -K x``, ``E`` the closed-loop eigenvalues).
 
-Simulation (``icub-sim``): ``simulate(scenario)`` runs a built-in scenario, a
-scenario TOML file or a dict of the same layout, and returns the record as
-numpy arrays plus a summary (see its docstring).
+Simulation (``icub-sim``): ``simulate(scenario)`` runs a built-in scenario
+(``scenarios()`` lists them, ``scenario(name)`` gives one as an editable dict),
+a scenario TOML file or a dict of the same layout, and returns a
+:class:`SimResult`: numpy arrays (``t``, ``q``, ``qd``, ``q_ref``, ``tau``,
+``com``, ``ground_reaction``, ``cop``, ...), the impacts and a summary.
+``simulate(s, mcap=path)`` also writes the MCAP log, and ``read_mcap(path)``
+reads any run log (also the CLI's) back into the same object.
 
 Bad arrays raise :class:`ValueError`; bad parameters raise
 :class:`ParameterError` (a :class:`ValueError` and an :class:`IcubWalkError`);
 a control problem without a stabilising solution raises :class:`ControlError`
-(also both).
+(also both); a bad scenario raises :class:`ScenarioError` and a file that is
+not a run log :class:`LogError` (both ``ValueError`` too). Every one of them is
+an :class:`IcubWalkError`.
 """
 
-from ._errors import ControlError, DynamicsError, IcubWalkError, ParameterError, ScenarioError
-from ._native import JOINT_NAMES, Model, __version__, c2d, dlqr, simulate
+from ._errors import ControlError, DynamicsError, IcubWalkError, LogError, ParameterError, ScenarioError
+from ._mcap import read_mcap
+from ._native import JOINT_NAMES, Model, __version__, c2d, dlqr, scenario, scenarios
+from ._result import SimResult, simulate
 
 __all__ = [
     "JOINT_NAMES",
     "ControlError",
     "DynamicsError",
     "IcubWalkError",
+    "LogError",
     "Model",
     "ParameterError",
     "ScenarioError",
+    "SimResult",
     "__version__",
     "c2d",
     "dlqr",
+    "read_mcap",
+    "scenario",
+    "scenarios",
     "simulate",
 ]

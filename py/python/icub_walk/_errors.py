@@ -5,7 +5,7 @@ They are defined in Python so that :class:`ParameterError` can subclass both
 imports them from here to raise them (see ``py/src/errors.rs`` for the mapping).
 """
 
-__all__ = ["IcubWalkError", "ParameterError", "DynamicsError", "ControlError", "ScenarioError"]
+__all__ = ["IcubWalkError", "ParameterError", "DynamicsError", "ControlError", "ScenarioError", "LogError"]
 
 
 class IcubWalkError(Exception):
@@ -45,6 +45,15 @@ class ScenarioError(IcubWalkError, ValueError):
     """A scenario that cannot run: unreadable, an unknown key or built-in name,
     an invalid value, or a controller design that fails. The message names the
     key (with its line for TOML files) or the field.
+    """
+
+    __module__ = "icub_walk"
+
+
+class LogError(IcubWalkError, ValueError):
+    """A file given to :func:`read_mcap` that is not an MCAP run log of icub-walk
+    (no MCAP magic, or messages without the run log's fields). A log cut short by
+    a killed writer is not an error: it reads back up to its last flush.
     """
 
     __module__ = "icub_walk"

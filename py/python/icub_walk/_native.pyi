@@ -9,7 +9,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ._types import Link
 
-__all__ = ["__version__", "JOINT_NAMES", "Model", "c2d", "dlqr", "simulate"]
+__all__ = ["__version__", "JOINT_NAMES", "Model", "c2d", "dlqr", "scenario", "scenarios", "simulate"]
 
 __version__: Final[str]
 JOINT_NAMES: Final[tuple[str, str, str, str, str, str]]
@@ -79,5 +79,17 @@ def dlqr(
 
 def simulate(
     scenario: Union[str, os.PathLike[str], Mapping[str, Any]],
+    *,
+    mcap: Union[str, os.PathLike[str], None] = None,
 ) -> dict[str, Any]:
-    """Runs a scenario (built-in name, TOML path or dict); returns arrays and a summary."""
+    """Runs a scenario (built-in name, TOML path or dict); returns arrays and a summary.
+
+    ``mcap``: also write the MCAP run log there. ``icub_walk.simulate`` wraps this
+    in a ``SimResult``.
+    """
+
+def scenarios() -> list[tuple[str, str]]:
+    """The built-in scenarios as (name, description), the default first."""
+
+def scenario(name: Union[str, os.PathLike[str]]) -> dict[str, Any]:
+    """A built-in scenario or a TOML file as a dict in ``simulate``'s layout, defaults filled in."""

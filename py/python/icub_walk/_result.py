@@ -1,0 +1,159 @@
+"""The result of a run: :class:`SimResult`, returned by :func:`simulate` and :func:`read_mcap`."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field, fields
+from typing import Any, Optional, Union
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import _native
+
+__all__ = ["SimResult", "simulate"]
+
+#: The per-sample array fields of :class:`SimResult`, in order.
+ARRAY_FIELDS = (
+    "t",
+    "step",
+    "t_step",
+    "q",
+    "qd",
+    "q_ref",
+    "qd_ref",
+    "tau",
+    "saturated",
+    "com",
+    "ground_reaction",
+    "cop",
+    "stance_ankle_x",
+)
+
+
+@dataclass(frozen=True, eq=False)
+class SimResult:
+    """One run of the simulator as numpy arrays (SI units, radians).
+
+    ``n`` is the number of control samples (one per control period, from
+    ``t = 0``). Joint arrays have six columns in the order of
+    :data:`icub_walk.JOINT_NAMES`, in the stance-leg labelling current at that
+    sample (the legs swap names at every touchdown).
+
+    Attributes:
+        t: (n,) simulation time, s.
+        step: (n,) int, index of the current step (0-based; +1 at each touchdown).
+        t_step: (n,) time since the current step began, s.
+        q, qd: (n, 6) joint angles (rad) and rates (rad/s).
+        q_ref, qd_ref: (n, 6) the reference the controller tracks, rad and rad/s.
+        tau: (n, 6) joint torques applied to the plant (after clipping), N m.
+        saturated: (n, 6) bool, the command exceeded the joint's torque limit.
+        com: (n, 2) whole-robot centre of mass ``[x, z]`` in the world frame
+            (origin at the first stance ankle), m.
+        ground_reaction: (n, 2) ground force on the stance foot ``[fx, fz]``, N
+            (zero in pinned runs).
+        cop: (n,) centre of pressure forward of the stance ankle, m (NaN if unloaded).
+        stance_ankle_x: (n,) world x of the current stance ankle, m.
+        impacts: one dict per touchdown: ``t`` (s), ``step``, ``impulse`` (2,) N s,
+            ``step_length`` (m), ``q_minus``, ``qd_minus``, ``q_plus``, ``qd_plus`` (6,),
+            ``validity`` (``valid``, ``pulls``, ``slips``, ``no_lift_off``),
+            ``kinetic_before_j``, ``kinetic_after_j``.
+        summary: a dict: ``scenario`` (name, or None when read from a log),
+            ``outcome`` (``completed``, ``fell``, ...), ``outcome_text``, ``completed``,
+            ``steps``, ``samples``, ``duration_s``, ``distance_m``, ``rms_error_rad``,
+            ``max_error_rad``, ``peak_torque_nm``, ``torque_limit_nm`` (6,) arrays
+            (NaN = no limit), ``saturated_samples`` (list of 6 ints),
+            ``min_balance_margin_m`` (float, or None in pinned runs). ``None`` if
+            the log ends before the run's end (see ``problem``).
+        problem: why reading a log stopped early (a truncated or corrupt file);
+            None for a complete run.
+
+    Dict-style access (``result["q"]``, ``"q" in result``, ``result.keys()``)
+    reads the same attributes.
+    """
+
+    t: NDArray[np.float64]
+    step: NDArray[np.int64]
+    t_step: NDArray[np.float64]
+    q: NDArray[np.float64]
+    qd: NDArray[np.float64]
+    q_ref: NDArray[np.float64]
+    qd_ref: NDArray[np.float64]
+    tau: NDArray[np.float64]
+    saturated: NDArray[np.bool_]
+    com: NDArray[np.float64]
+    ground_reaction: NDArray[np.float64]
+    cop: NDArray[np.float64]
+    stance_ankle_x: NDArray[np.float64]
+    impacts: list[dict[str, Any]] = field(default_factory=list)
+    summary: Optional[dict[str, Any]] = None
+    problem: Optional[str] = None
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> SimResult:
+        """Builds a result from a dict with the attribute names as keys
+        (the native ``_native.simulate`` output)."""
+        return cls(**{f.name: d[f.name] for f in fields(cls) if f.name in d})
+
+    @property
+    def n(self) -> int:
+        """Number of samples."""
+        return int(self.t.shape[0])
+
+    @property
+    def error(self) -> NDArray[np.float64]:
+        """Tracking error ``q_ref - q``, (n, 6), rad."""
+        return self.q_ref - self.q
+
+    @property
+    def impact_times(self) -> NDArray[np.float64]:
+        """Touchdown times, (number of impacts,), s."""
+        return np.array([e["t"] for e in self.impacts], dtype=float)
+
+    def keys(self) -> list[str]:
+        """The attribute names usable as keys, as a list."""
+        return [f.name for f in fields(self)]
+
+    def __getitem__(self, key: str) -> Any:
+        if key not in self.keys():
+            raise KeyError(key)
+        return getattr(self, key)
+
+    def __contains__(self, key: object) -> bool:
+        return key in self.keys()
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.keys())
+
+    def __len__(self) -> int:
+        return len(self.keys())
+
+    def __repr__(self) -> str:
+        s = self.summary or {}
+        return (
+            f"SimResult(scenario={s.get('scenario')!r}, outcome={s.get('outcome')!r}, "
+            f"samples={self.n}, steps={len(self.impacts)}"
+            + (f", problem={self.problem!r}" if self.problem else "")
+            + ")"
+        )
+
+
+def simulate(
+    scenario: Union[str, os.PathLike[str], Mapping[str, Any]],
+    *,
+    mcap: Union[str, os.PathLike[str], None] = None,
+) -> SimResult:
+    """Runs a scenario and returns its record as a :class:`SimResult`.
+
+    ``scenario``: a built-in name (:func:`scenarios`), a path to a scenario
+    ``.toml`` file, or a dict with the same layout as the TOML (``name``,
+    ``sim``, ``gait``, ``controller``, ``initial``; :func:`scenario` gives the
+    dict of a built-in one to edit). ``mcap``: also write the MCAP log there,
+    as the ``icub-sim`` CLI does (read it back with :func:`read_mcap`).
+
+    The run releases the GIL. Raises :class:`ScenarioError` (a ``ValueError``)
+    naming the key for a bad scenario, ``TypeError`` for another argument type,
+    ``OSError`` if the log cannot be created.
+    """
+    return SimResult.from_dict(_native.simulate(scenario, mcap=mcap))

@@ -1,0 +1,127 @@
+"""SimResult, read_mcap and the round trips: scenario -> simulate -> MCAP -> read back,
+and iw.simulate against the icub-sim CLI on the same built-in scenarios."""
+
+import dataclasses
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+import icub_walk as iw
+
+ARRAYS = ("t", "step", "t_step", "q", "qd", "q_ref", "qd_ref", "tau", "saturated", "com",
+          "ground_reaction", "cop", "stance_ankle_x")
+
+
+def assert_same_run(a: iw.SimResult, b: iw.SimResult, *, same_scenario_name: bool = True):
+    """Every array, impact and summary entry equal (NaN equal to NaN), bit for bit."""
+    for key in ARRAYS:
+        x, y = a[key], b[key]
+        assert x.shape == y.shape and x.dtype == y.dtype, key
+        np.testing.assert_array_equal(x, y, err_msg=key, strict=True)
+    assert len(a.impacts) == len(b.impacts)
+    for ea, eb in zip(a.impacts, b.impacts):
+        assert ea.keys() == eb.keys()
+        for k in ea:
+            np.testing.assert_array_equal(ea[k], eb[k], err_msg=f"impact {k}")
+    assert (a.summary is None) == (b.summary is None)
+    if a.summary is not None:
+        assert a.summary.keys() == b.summary.keys()
+        for k in a.summary:
+            if k == "scenario" and not same_scenario_name:
+                continue
+            np.testing.assert_array_equal(a.summary[k], b.summary[k], err_msg=f"summary {k}")
+
+
+def test_result_object_fields_and_dict_access():
+    r = iw.simulate("fast_static_pd")
+    assert isinstance(r, iw.SimResult)
+    assert dataclasses.is_dataclass(r)
+    n = r.n
+    assert n == r.summary["samples"] == 1500
+    for key in ARRAYS:
+        assert r[key] is getattr(r, key)
+        assert key in r and r[key].shape[0] == n
+    assert r["q"].shape == (n, 6) and r.step.dtype == np.int64 and r.saturated.dtype == np.bool_
+    assert set(r.keys()) == set(ARRAYS) | {"impacts", "summary", "problem"}
+    assert list(r) == r.keys() and len(r) == len(r.keys())
+    np.testing.assert_array_equal(r.error, r.q_ref - r.q)
+    assert r.impact_times.shape == (0,) and r.problem is None
+    assert np.all(np.isnan(r.cop)), "pinned: the foot carries no load, so no COP"
+    with pytest.raises(KeyError):
+        r["nope"]
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        r.q = None  # type: ignore[misc]
+    assert "fast_static_pd" in repr(r) and "completed" in repr(r)
+
+
+def test_scenarios_and_scenario_dicts():
+    names = [n for n, _ in iw.scenarios()]
+    assert names[0] == "walk_pd" and {"static_step_lqr", "fast_static_pd", "static_walk_lqr"} <= set(names)
+    assert all(isinstance(d, str) and d for _, d in iw.scenarios())
+    sc = iw.scenario("walk_pd")
+    assert sc["name"] == "walk_pd" and sc["gait"]["kind"] == "step" and sc["sim"]["duration_s"] == 10.0
+    json.dumps(sc)  # plain JSON types
+    sc["sim"]["duration_s"] = 1.0
+    r = iw.simulate(sc)
+    full = iw.simulate("walk_pd")
+    assert r.n == 1000
+    np.testing.assert_array_equal(r.q, full.q[:1000])
+    with pytest.raises(iw.ScenarioError, match="no_such"):
+        iw.scenario("no_such")
+
+
+def test_round_trip_simulate_mcap_read_back(tmp_path):
+    """The same run in memory and through its MCAP log: equal arrays (JSON floats round-trip exactly)."""
+    path = tmp_path / "walk.mcap"
+    r = iw.simulate("walk_pd", mcap=path)
+    back = iw.read_mcap(path)
+    assert back.summary["scenario"] is None and back.problem is None
+    assert back.summary["completed"] and len(back.impacts) == 12
+    assert_same_run(r, back, same_scenario_name=False)
+    # Logging does not change the run.
+    assert_same_run(r, iw.simulate("walk_pd"))
+
+
+def test_round_trip_pinned_run_with_saturation(tmp_path):
+    """A pinned run (COP null in the log) whose commands exceed the limits (non-trivial flags)."""
+    path = tmp_path / "hold.mcap"
+    r = iw.simulate("hold_pinned", mcap=str(path))
+    assert r.saturated.any()
+    assert_same_run(r, iw.read_mcap(str(path)), same_scenario_name=False)
+
+
+@pytest.mark.parametrize("name", ["walk_pd", "fast_static_pd"])
+def test_simulate_equals_the_cli_run(icub_sim, tmp_path, name):
+    """`icub-sim run NAME --out F` and iw.simulate(NAME): the same numbers, bit for bit."""
+    out = tmp_path / f"{name}.mcap"
+    text = subprocess.run([str(icub_sim), "run", name, "-q", "--out", str(out)],
+                          check=True, capture_output=True, text=True).stdout
+    assert "outcome: completed" in text
+    assert_same_run(iw.simulate(name), iw.read_mcap(out), same_scenario_name=False)
+
+
+def test_truncated_log_reads_up_to_the_cut(tmp_path):
+    path = tmp_path / "walk.mcap"
+    iw.simulate("walk_pd", mcap=path)
+    data = path.read_bytes()
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(data[: len(data) // 2])
+    r = iw.read_mcap(cut)
+    assert r.summary is None and r.problem
+    assert 1000 <= r.n < 10_000 and r.n % 1000 == 0, "whole simulated seconds (one chunk each)"
+    np.testing.assert_array_equal(r.t, np.arange(r.n) * 1e-3)
+    assert "problem=" in repr(r)
+
+
+def test_read_mcap_errors(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        iw.read_mcap(tmp_path / "missing.mcap")
+    bad = tmp_path / "bad.mcap"
+    bad.write_text("not an mcap file")
+    with pytest.raises(iw.LogError, match="not an MCAP file"):
+        iw.read_mcap(bad)
+    assert issubclass(iw.LogError, iw.IcubWalkError) and issubclass(iw.LogError, ValueError)
+    with pytest.raises(OSError, match="mcap"):
+        iw.simulate("fast_static_pd", mcap=tmp_path / "no_such_dir" / "x.mcap")
