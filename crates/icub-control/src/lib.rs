@@ -1,7 +1,8 @@
 //! Discrete-time control building blocks (report sections 7-8): zero-order-hold
 //! discretisation, the discrete algebraic Riccati equation and LQR, LQR with
 //! integral action, the reduced-order observer, a fixed-size runtime
-//! controller, and the second-order PD design of section 8.2 ([`second_order`]).
+//! controller, the second-order PD design of section 8.2 ([`second_order`]) and
+//! the adjoint repetitive controller of section 8.3 ([`repetitive`]).
 //!
 //! This crate takes plain state-space matrices (nalgebra `DMatrix<f64>` at
 //! design time, `SMatrix` at run time) and knows nothing about robots; it is
@@ -50,6 +51,7 @@ mod check;
 pub mod error;
 pub mod integral;
 pub mod observer;
+pub mod repetitive;
 pub mod riccati;
 pub mod runtime;
 pub mod second_order;
@@ -60,6 +62,7 @@ pub use integral::{IntegralLqr, IntegralWeights, augment, integral_lqr};
 pub use observer::{
     MAX_PHI12_CONDITION, ReducedObserver, observer_f_from_poles, reduced_observer, reduced_observer_default,
 };
+pub use repetitive::{AdjointRc, Convergence, lifted_norm, markov_parameters, truncation_taps};
 pub use riccati::{Dare, DareMethod, DareOptions, Dlqr, dare, dare_with, dlqr};
 pub use runtime::IntegralLqrController;
 pub use second_order::{PdStructure, SecondOrderDesign, SecondOrderPlant, second_order_pd};
