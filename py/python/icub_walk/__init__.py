@@ -18,6 +18,9 @@ flexion positive; ``q = 0`` is upright with the legs together.
 Control design (``icub-control``): ``c2d(A, B, dt) -> (Phi, Gamma)``
 (zero-order hold) and ``dlqr(A, B, Q, R) -> (K, S, E)`` (discrete LQR,
 python-control's meaning: ``u = -K x``, ``E`` the closed-loop eigenvalues).
+With python-control installed, ``to_statespace((A, B), dt=None)`` turns a
+linearisation or a ``c2d`` pair into a ``control.StateSpace`` and
+``closed_loop((Phi, Gamma), K, dt)`` the loop ``u = -K x + v``.
 
 Simulation (``icub-sim``): ``simulate(scenario)`` runs a built-in scenario
 (``scenarios()`` lists them, ``scenario(name)`` gives one as an editable dict),
@@ -36,6 +39,7 @@ an :class:`IcubWalkError`.
 """
 
 from ._errors import ControlError, DynamicsError, IcubWalkError, LogError, ParameterError, ScenarioError
+from ._interop import closed_loop, to_statespace
 from ._mcap import read_mcap
 from ._native import JOINT_NAMES, Model, __version__, c2d, dlqr, scenario, scenarios
 from ._result import SimResult, simulate
@@ -52,9 +56,11 @@ __all__ = [
     "SimResult",
     "__version__",
     "c2d",
+    "closed_loop",
     "dlqr",
     "read_mcap",
     "scenario",
     "scenarios",
     "simulate",
+    "to_statespace",
 ]
