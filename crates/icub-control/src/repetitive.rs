@@ -417,7 +417,7 @@ mod tests {
             for j in 1..=5 {
                 let t = k as i64 - 8 + j as i64;
                 if t >= 0 {
-                    adj += 0.7_f64.powi(j as i32 - 1) * errs[t as usize];
+                    adj += 0.7_f64.powi(j - 1) * errs[t as usize];
                 }
             }
             assert!((used[k] - (prev + 0.3 * adj)).abs() < 1e-12, "k = {k}");
