@@ -16,7 +16,8 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 # mypy provides stubtest, which checks _native.pyi against the built module; mcap (the
 # official reader) and jsonschema check the simulator's MCAP logs (test_mcap_logs.py);
 # scipy and control (python-control, with slycot's SLICOT wrappers from a wheel) are the
-# references of iw.c2d and iw.dlqr (test_control.py).
+# references of iw.c2d and iw.dlqr (test_control.py); matplotlib and pillow draw the
+# figures and the walk GIF of `python -m icub_walk.figures` (test_figures.py).
 PY_DEPS=(
     "maturin==1.16.0"
     "numpy==2.4.6"
@@ -28,6 +29,8 @@ PY_DEPS=(
     "scipy==1.17.1"
     "control==0.10.2"
     "slycot==0.7.1"
+    "matplotlib==3.11.2"
+    "pillow==13.0.0"
 )
 
 if [ ! -x .venv/bin/python ]; then
