@@ -53,3 +53,21 @@ python -m mypy.stubtest icub_walk._native
 
 echo "py-test: pytest py/tests"
 pytest py/tests -q "$@"
+
+# Packaging: the wheel that `pip install ./py` builds, installed into a fresh throwaway
+# venv (only numpy beside it) and used once. Reuses the cargo build of `maturin develop`.
+echo "py-test: wheel into a fresh venv"
+wheel_tmp="$(mktemp -d)"
+trap 'rm -rf "$wheel_tmp"' EXIT
+maturin build --release -m py/Cargo.toml --out "$wheel_tmp/dist"
+"${PYTHON:-python3}" -m venv "$wheel_tmp/venv"
+"$wheel_tmp/venv/bin/python" -m pip install --quiet --disable-pip-version-check "numpy==2.4.6" "$wheel_tmp"/dist/icub_walk-*.whl
+(cd "$wheel_tmp" && "$wheel_tmp/venv/bin/python" -c '
+import numpy as np, icub_walk as iw
+m = iw.Model()
+q = np.array([0.05, -0.2, 0.15, 0.0, 0.1, -0.3])
+assert np.allclose(m.forward_dynamics(q, np.zeros(6), m.gravity(q)), 0.0, atol=1e-9)
+r = iw.simulate("fast_static_pd")
+assert r.summary["completed"] and r.q.shape == (1500, 6)
+print("py-test: fresh-venv wheel OK:", iw.__file__)
+')
