@@ -112,6 +112,16 @@ def _grid(title: str, joints: Sequence[int] = range(6), ncols: int = 2) -> tuple
     return fig, flat[: len(joints)]
 
 
+def _title(text: str, *runs: SimResult) -> str:
+    """The title, with a warning for each run that did not complete (diverged, fell, ...)."""
+    for r in runs:
+        sm = r.summary or {}
+        if not sm.get("completed", False):
+            what = sm.get("outcome_text") or r.problem or "incomplete"
+            text += f"\n[{sm.get('scenario') or 'run'} did not complete: {what}, at t = {r.t[-1]:.2f} s]"
+    return text
+
+
 def _save(fig: Any, path: Path) -> Path:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -125,7 +135,7 @@ def _mark_impacts(ax: Any, r: SimResult) -> None:
 
 
 def _tracking(r: SimResult, title: str, path: Path) -> Path:
-    fig, axes = _grid(title)
+    fig, axes = _grid(_title(title, r))
     for j, ax in enumerate(axes):
         ax.plot(r.t, r.q_ref[:, j], "r:", lw=1.6, label="reference")
         ax.plot(r.t, r.q[:, j], "b-", lw=1.0, label="actual")
@@ -136,7 +146,7 @@ def _tracking(r: SimResult, title: str, path: Path) -> Path:
 
 
 def _references(r: SimResult, title: str, path: Path, set_points: Optional[np.ndarray] = None) -> Path:
-    fig, axes = _grid(title)
+    fig, axes = _grid(_title(title, r))
     for j, ax in enumerate(axes):
         ax.plot(r.t, r.q_ref[:, j], "b-", lw=1.2, label="reference q_ref")
         if set_points is not None:
@@ -148,7 +158,7 @@ def _references(r: SimResult, title: str, path: Path, set_points: Optional[np.nd
 
 
 def _errors(r: SimResult, title: str, path: Path) -> Path:
-    fig, axes = _grid(title)
+    fig, axes = _grid(_title(title, r))
     e = r.error
     for j, ax in enumerate(axes):
         ax.plot(r.t, e[:, j], "b-", lw=1.0, label="q_ref − q")
@@ -160,7 +170,7 @@ def _errors(r: SimResult, title: str, path: Path) -> Path:
 
 
 def _torques(r: SimResult, title: str, path: Path, other: Optional[tuple[SimResult, str]] = None) -> Path:
-    fig, axes = _grid(title)
+    fig, axes = _grid(_title(title, r, *([other[0]] if other else [])))
     limits = r.summary["torque_limit_nm"] if r.summary else [float("nan")] * 6
     for j, ax in enumerate(axes):
         if other is not None:
@@ -231,7 +241,7 @@ def fig14(runs: Runs, out: Path) -> list[Path]:
 def fig15(runs: Runs, out: Path) -> list[Path]:
     r = runs("human_pd")
     fig, axes = _grid("Figure 15: human-gait references (Winter), filtered and repeated (human_pd)",
-                      HUMAN_JOINTS, ncols=1)
+                      HUMAN_JOINTS, ncols=1)  # the reference is plotted whatever the outcome
     pair = {1: 5, 2: 4}  # the swing leg's knee and hip: the same joint half a stride later
     for ax, j in zip(axes, HUMAN_JOINTS):
         ax.plot(r.t, r.q_ref[:, j], "b-", lw=1.2, label=f"{JOINT_NAMES[j]} (stance leg)")
@@ -282,7 +292,7 @@ def fig19(runs: Runs, out: Path) -> list[Path]:
     r = runs("human_pd")
     dt = float(np.median(np.diff(r.t)))
     half = r.n // 2  # the second half: past the start-up transient
-    fig, axes = _grid("Figure 19: actual gait shifted back by its lag against the reference (human_pd)",
+    fig, axes = _grid(_title("Figure 19: actual gait shifted back by its lag against the reference (human_pd)", r),
                       HUMAN_JOINTS, ncols=1)
     for ax, j in zip(axes, HUMAN_JOINTS):
         d = _lag_samples(r.q_ref[half:, j], r.q[half:, j], int(0.2 / dt))
