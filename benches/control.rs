@@ -16,22 +16,14 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use icub_control::{
     IntegralLqrController, IntegralWeights, augment, c2d, dare, integral_lqr, reduced_observer_default,
 };
-use icub_dynamics::{Model, nalgebra::DMatrix, nalgebra::SVector, nalgebra::Vector6};
+use icub_dynamics::{Model, nalgebra::SVector, nalgebra::Vector6};
 use icub_sim::pd2::{Pd2Params, SecondOrderPd};
 use icub_sim::{Controller, Measurement, RefSample};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-fn plant() -> (DMatrix<f64>, DMatrix<f64>) {
-    let model = Model::icub();
-    let lin = model.linearize(&Vector6::zeros()).expect("linearisation upright");
-    let a = DMatrix::from_fn(12, 12, |i, j| lin.a[(i, j)]);
-    let b = DMatrix::from_fn(12, 6, |i, j| lin.b[(i, j)]);
-    (a, b)
-}
-
 fn bench_control(c: &mut Criterion) {
-    let (a, b) = plant();
+    let (a, b) = icub_benches::linear_plant();
     let dt = 1e-3;
     let (phi, gamma) = c2d(&a, &b, dt).unwrap();
     let w = IntegralWeights::report();

@@ -1,0 +1,231 @@
+//! `latency`: worst-case latency of the 1 ms control step, per controller.
+//!
+//! ```text
+//! cargo run --release -p icub-benches --bin latency [-- --steps N] [SCENARIO ...]
+//! ```
+//!
+//! Runs each scenario's closed loop (plant, gait, impacts: the real inputs)
+//! over and over until `N` control steps (default one million) have been
+//! timed, and times every step of the controller: [`Controller::update`] then
+//! [`Controller::applied`], as the simulator calls them once per period
+//! (`crates/icub-sim/src/sim.rs`). A touchdown sample (`on_impact` then
+//! `update`, no `applied`) counts as one step too. It prints p50, p90, p99,
+//! p99.9, p99.99 and max, and a histogram.
+//!
+//! The clock is `std::time::Instant` (`CLOCK_MONOTONIC` through the vDSO);
+//! its own cost, two back-to-back reads, is measured and printed, and is
+//! included in every figure (not subtracted).
+//!
+//! Without arguments it runs [`CASES`]: one real scenario per controller. A
+//! new controller is one more line there (plus one arm in [`controller_for`]
+//! if it is a new `ControllerSpec` kind).
+
+use std::time::Instant;
+
+use icub_dynamics::{Model, nalgebra::Vector6};
+use icub_sim::controller::Feedforward;
+use icub_sim::gait::{StaticGait, StepGait};
+use icub_sim::lqr::LqrController;
+use icub_sim::pd2::SecondOrderPd;
+use icub_sim::reference::HoldPose;
+use icub_sim::scenario::{ControllerSpec, GaitSpec, Scenario};
+use icub_sim::{Controller, JointPd, Measurement, NullRecorder, RefSample, Reference, simulate};
+
+/// (controller label, scenario: a built-in name or a TOML path).
+pub const CASES: &[(&str, &str)] = &[
+    ("lqr (observer + integral LQR)", "static_walk_lqr"),
+    ("second_order_pd (report 8.2)", "fast_static_pd"),
+    ("computed_torque (joint PD + ID)", "walk_pd"),
+];
+
+/// The scenario's controller, built as `Scenario::run` builds it.
+fn controller_for(s: &Scenario, model: &Model) -> Box<dyn Controller> {
+    let dt = s.sim.dt_control_s;
+    #[allow(unreachable_patterns)]
+    match &s.controller {
+        ControllerSpec::ComputedTorque { wn_rad_s, zeta } => {
+            Box::new(JointPd::computed_torque(model.clone(), *wn_rad_s, *zeta))
+        }
+        ControllerSpec::PdGravity { kp, kd } => {
+            Box::new(JointPd::new(model.clone(), Vector6::from(*kp), Vector6::from(*kd), Feedforward::Gravity))
+        }
+        ControllerSpec::Lqr(p) => Box::new(LqrController::design(model, p, dt).expect("LQR design")),
+        ControllerSpec::SecondOrderPd(p) => Box::new(SecondOrderPd::design(model, p, dt).expect("PD design")),
+        other => panic!("latency: no builder for controller {other:?}; add one to controller_for"),
+    }
+}
+
+/// The scenario's reference and initial state, built as `Scenario::run` builds them.
+fn reference_for(s: &Scenario, model: &Model) -> (Box<dyn Reference>, Vector6<f64>, Vector6<f64>) {
+    #[allow(unreachable_patterns)]
+    let (r, start): (Box<dyn Reference>, Vector6<f64>) = match &s.gait {
+        GaitSpec::Step(p) => {
+            let g = StepGait::new(model, *p).expect("step gait");
+            let q0 = g.initial_pose().expect("step gait initial pose");
+            (Box::new(g), q0)
+        }
+        GaitSpec::Static(p) => {
+            let g = StaticGait::new(model, *p).expect("static gait");
+            let q0 = g.initial_pose();
+            (Box::new(g), q0)
+        }
+        GaitSpec::Hold { q_rad } => (Box::new(HoldPose(Vector6::from(*q_rad))), Vector6::from(*q_rad)),
+        other => panic!("latency: no builder for gait {other:?}; add one to reference_for"),
+    };
+    let q0 = s.initial.q0.map_or(start, Vector6::from);
+    let qd0 = s.initial.qd0.map_or(Vector6::zeros(), Vector6::from);
+    (r, q0, qd0)
+}
+
+/// Wraps a controller and records the duration of every control step (ns).
+struct Timed<'a> {
+    inner: Box<dyn Controller>,
+    /// Start and end of an `update` not yet followed by `applied`, plus any `on_impact` time.
+    pending: Option<(Instant, Instant, u64)>,
+    impact_ns: u64,
+    out: &'a mut Vec<u32>,
+}
+
+impl Timed<'_> {
+    fn flush(&mut self) {
+        if let Some((t0, t1, extra)) = self.pending.take() {
+            self.push((t1 - t0).as_nanos() as u64 + extra);
+        }
+    }
+    fn push(&mut self, ns: u64) {
+        self.out.push(ns.min(u32::MAX as u64) as u32);
+    }
+}
+
+impl Controller for Timed<'_> {
+    fn update(&mut self, t_s: f64, y: &Measurement, r: &RefSample) -> Vector6<f64> {
+        self.flush(); // a touchdown sample: update without applied
+        let t0 = Instant::now();
+        let tau = self.inner.update(t_s, y, r);
+        let t1 = Instant::now();
+        self.pending = Some((t0, t1, std::mem::take(&mut self.impact_ns)));
+        tau
+    }
+    fn applied(&mut self, tau: &Vector6<f64>) {
+        self.inner.applied(tau);
+        let t2 = Instant::now();
+        if let Some((t0, _, extra)) = self.pending.take() {
+            self.push((t2 - t0).as_nanos() as u64 + extra);
+        }
+    }
+    fn on_impact(&mut self, before: &Measurement, after: &Measurement) {
+        self.flush();
+        let t0 = Instant::now();
+        self.inner.on_impact(before, after);
+        self.impact_ns += (Instant::now() - t0).as_nanos() as u64;
+    }
+}
+
+fn percentile(sorted: &[u32], p: f64) -> u32 {
+    let i = ((p / 100.0) * (sorted.len() - 1) as f64).round() as usize;
+    sorted[i.min(sorted.len() - 1)]
+}
+
+fn fmt_ns(ns: u32) -> String {
+    if ns < 10_000 { format!("{ns} ns") } else { format!("{:.1} us", ns as f64 / 1e3) }
+}
+
+fn main() {
+    let mut steps = 1_000_000usize;
+    let mut names: Vec<(String, String)> = Vec::new();
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--steps" => steps = args.next().and_then(|v| v.parse().ok()).expect("--steps N"),
+            "-h" | "--help" => {
+                println!("usage: latency [--steps N] [SCENARIO ...]   (built-in names or TOML files)");
+                return;
+            }
+            s => names.push((s.to_string(), s.to_string())),
+        }
+    }
+    if names.is_empty() {
+        names = CASES.iter().map(|(l, s)| (l.to_string(), s.to_string())).collect();
+    }
+
+    // The clock's own cost: two back-to-back reads.
+    let mut clock: Vec<u32> = (0..100_000)
+        .map(|_| {
+            let t0 = Instant::now();
+            (Instant::now() - t0).as_nanos() as u32
+        })
+        .collect();
+    clock.sort_unstable();
+    println!(
+        "clock (two Instant::now reads): p50 {} p99.9 {} max {}; included in every figure below",
+        fmt_ns(percentile(&clock, 50.0)),
+        fmt_ns(percentile(&clock, 99.9)),
+        fmt_ns(*clock.last().unwrap())
+    );
+    println!(
+        "{steps} timed control steps per controller (update + applied), scenarios rerun from the start as needed\n"
+    );
+
+    let edges_ns: [u32; 12] = [100, 200, 300, 500, 1_000, 2_000, 5_000, 10_000, 20_000, 50_000, 100_000, u32::MAX];
+    let mut table = Vec::new();
+    for (label, name) in &names {
+        let (scenario, dir) = Scenario::load(name).unwrap_or_else(|e| panic!("{e}"));
+        let base = dir.as_deref().and_then(|p| p.parent());
+        let model = scenario.model(base).unwrap_or_else(|e| panic!("{e}"));
+        let mut ns: Vec<u32> = Vec::with_capacity(steps + 100_000);
+        let mut runs = 0usize;
+        let wall = Instant::now();
+        while ns.len() < steps {
+            let (mut reference, q0, qd0) = reference_for(&scenario, &model);
+            let mut timed =
+                Timed { inner: controller_for(&scenario, &model), pending: None, impact_ns: 0, out: &mut ns };
+            let summary = simulate(&model, &scenario.sim, reference.as_mut(), &mut timed, q0, qd0, &mut NullRecorder)
+                .unwrap_or_else(|e| panic!("{e}"));
+            timed.flush();
+            if runs == 0 {
+                println!(
+                    "{label}: scenario {name}, one run = {} samples, outcome {:?}",
+                    summary.samples, summary.outcome
+                );
+            }
+            runs += 1;
+        }
+        let wall_s = wall.elapsed().as_secs_f64();
+        ns.truncate(steps);
+        ns.sort_unstable();
+        let p = |x| percentile(&ns, x);
+        println!(
+            "  {runs} runs, {:.1} s wall; p50 {}  p90 {}  p99 {}  p99.9 {}  p99.99 {}  max {}",
+            wall_s,
+            fmt_ns(p(50.0)),
+            fmt_ns(p(90.0)),
+            fmt_ns(p(99.0)),
+            fmt_ns(p(99.9)),
+            fmt_ns(p(99.99)),
+            fmt_ns(*ns.last().unwrap())
+        );
+        let mut lo = 0u32;
+        for hi in edges_ns {
+            let a = ns.partition_point(|&v| v < lo);
+            let b = ns.partition_point(|&v| v < hi);
+            if b > a {
+                let frac = (b - a) as f64 / ns.len() as f64;
+                let bar = "#".repeat(((frac * 50.0).ceil() as usize).min(50));
+                let range = if hi == u32::MAX {
+                    format!(">= {}", fmt_ns(lo))
+                } else {
+                    format!("{} - {}", fmt_ns(lo), fmt_ns(hi))
+                };
+                println!("    {range:>20} {:>9} {:>9.5}% {bar}", b - a, 100.0 * frac);
+            }
+            lo = hi;
+        }
+        table.push((label.clone(), p(50.0), p(99.0), p(99.9), *ns.last().unwrap()));
+        println!();
+    }
+    println!("| controller | p50 | p99 | p99.9 | max |");
+    println!("|---|---|---|---|---|");
+    for (label, p50, p99, p999, max) in table {
+        println!("| {label} | {} | {} | {} | {} |", fmt_ns(p50), fmt_ns(p99), fmt_ns(p999), fmt_ns(max));
+    }
+}
