@@ -63,37 +63,59 @@ pub fn truncation_taps(markov: &[DMatrix<f64>], tail_fraction: f64) -> usize {
     markov.len().max(1)
 }
 
-/// Applies the lifted plant over `n` samples: `y(t) = Σ_{j=1}^{t} G_j u(t−j)`
-/// (zero initial state). `u` and `y` are `n` stacked vectors.
-fn lifted_apply(markov: &[DMatrix<f64>], u: &[f64], y: &mut [f64], m: usize, p: usize, n: usize) {
-    y.fill(0.0);
-    for (j, g) in markov.iter().enumerate().map(|(j, g)| (j + 1, g)) {
-        for t in j..n {
-            let ui = &u[(t - j) * m..(t - j + 1) * m];
-            let yi = &mut y[t * p..(t + 1) * p];
-            for c in 0..m {
-                let uc = ui[c];
-                for r in 0..p {
-                    yi[r] += g[(r, c)] * uc;
+/// The Markov parameters flattened for the lifted products, as dot products
+/// over contiguous windows of stacked signals.
+struct FlatMarkov {
+    m: usize,
+    p: usize,
+    taps: usize,
+    /// Row `r` of `[G_L … G_2 G_1]`: `p × (L m)` row-major (oldest input first).
+    forward: Vec<f64>,
+    /// Row `c` of `[G_1ᵀ G_2ᵀ … G_Lᵀ]`: `m × (L p)` row-major (nearest error first).
+    adjoint: Vec<f64>,
+}
+
+impl FlatMarkov {
+    fn new(markov: &[DMatrix<f64>], p: usize, m: usize) -> FlatMarkov {
+        let taps = markov.len();
+        let mut forward = vec![0.0; p * taps * m];
+        let mut adjoint = vec![0.0; m * taps * p];
+        for (j, g) in markov.iter().enumerate() {
+            for r in 0..p {
+                for c in 0..m {
+                    forward[r * taps * m + (taps - 1 - j) * m + c] = g[(r, c)];
+                    adjoint[c * taps * p + j * p + r] = g[(r, c)];
                 }
             }
         }
+        FlatMarkov { m, p, taps, forward, adjoint }
     }
-}
 
-/// Applies the lifted adjoint over `n` samples: `u(t) = Σ_{j=1}^{n−1−t} G_jᵀ e(t+j)`.
-fn lifted_adjoint(markov: &[DMatrix<f64>], e: &[f64], u: &mut [f64], m: usize, p: usize, n: usize) {
-    u.fill(0.0);
-    for (j, g) in markov.iter().enumerate().map(|(j, g)| (j + 1, g)) {
-        for t in 0..n.saturating_sub(j) {
-            let ei = &e[(t + j) * p..(t + j + 1) * p];
-            let ui = &mut u[t * m..(t + 1) * m];
+    /// `y(t) = Σ_{j=1}^{min(t, L)} G_j u(t−j)` over `n` samples (zero initial state).
+    fn apply(&self, u: &[f64], y: &mut [f64], n: usize) {
+        let (m, p, l) = (self.m, self.p, self.taps);
+        for t in 0..n {
+            // Inputs u(t−L) … u(t−1), cut at u(0).
+            let first = t.saturating_sub(l);
+            let window = &u[first * m..t * m];
+            let skip = (l - (t - first)) * m;
+            for r in 0..p {
+                let row = &self.forward[r * l * m + skip..(r + 1) * l * m];
+                y[t * p + r] = dot(row, window);
+            }
+        }
+    }
+
+    /// `w(t) = Σ_{j=1}^{min(L, n−1−t)} G_jᵀ e(t+j)` over `n` samples.
+    fn adjoint(&self, e: &[f64], w: &mut [f64], n: usize) {
+        let (m, p, l) = (self.m, self.p, self.taps);
+        for t in 0..n {
+            let last = (t + l).min(n - 1);
+            let window = &e[(t + 1).min(n) * p..(last + 1) * p];
+            let len = window.len();
             for c in 0..m {
-                let mut acc = 0.0;
-                for r in 0..p {
-                    acc += g[(r, c)] * ei[r];
-                }
-                ui[c] += acc;
+                let row = &self.adjoint[c * l * p..c * l * p + len];
+                w[t * m + c] = dot(row, window);
             }
         }
     }
@@ -101,7 +123,7 @@ fn lifted_adjoint(markov: &[DMatrix<f64>], e: &[f64], u: &mut [f64], m: usize, p
 
 /// `‖G‖₂` of the lifted plant over `n` samples (largest singular value of the
 /// block Toeplitz matrix): Lanczos on `G* G` with full reorthogonalisation
-/// from a fixed start, until the top Ritz value settles to 1e-12 relative (at
+/// from a fixed start, until the top Ritz value settles to 1e-10 relative (at
 /// most 120 steps; the Ritz value increases towards the norm). The top
 /// singular values of a long Toeplitz operator cluster near its peak gain,
 /// which stalls a plain power iteration.
@@ -113,7 +135,7 @@ pub fn lifted_norm(markov: &[DMatrix<f64>], n: usize) -> Result<f64> {
             reason: format!("a period of {n} samples is too short"),
         });
     }
-    let taps = &markov[..markov.len().min(n - 1)];
+    let flat = FlatMarkov::new(&markov[..markov.len().min(n - 1)], p, m);
     let dim = n * m;
     let max_steps = 120.min(dim);
     // A deterministic start with energy at every sample and channel.
@@ -125,8 +147,8 @@ pub fn lifted_norm(markov: &[DMatrix<f64>], n: usize) -> Result<f64> {
     let mut w = vec![0.0; dim];
     let mut top = 0.0_f64;
     for step in 0..max_steps {
-        lifted_apply(taps, &v, &mut y, m, p, n);
-        lifted_adjoint(taps, &y, &mut w, m, p, n);
+        flat.apply(&v, &mut y, n);
+        flat.adjoint(&y, &mut w, n);
         alpha.push(dot(&w, &v));
         basis.push(v.clone());
         // Full reorthogonalisation (twice is enough).
@@ -146,7 +168,7 @@ pub fn lifted_norm(markov: &[DMatrix<f64>], n: usize) -> Result<f64> {
             }
         });
         let next = t.symmetric_eigenvalues().max();
-        let settled = (next - top).abs() <= 1e-12 * next.abs();
+        let settled = (next - top).abs() <= 1e-10 * next.abs();
         top = next;
         let b = dot(&w, &w).sqrt();
         if settled || b <= 1e-14 * top.abs().max(f64::MIN_POSITIVE) {
@@ -260,14 +282,7 @@ impl AdjointRc {
             return Err(ControlError::NonFinite { arg: "beta", row: 0, col: 0, value: beta });
         }
         let taps = markov.len();
-        let mut gt = vec![0.0; m * taps * p];
-        for (j, g) in markov.iter().enumerate() {
-            for c in 0..m {
-                for r in 0..p {
-                    gt[c * taps * p + j * p + r] = g[(r, c)];
-                }
-            }
-        }
+        let gt = FlatMarkov::new(markov, p, m).adjoint;
         let norm = lifted_norm(markov, period)?;
         let beta_max = if norm > 0.0 { 2.0 / (norm * norm) } else { f64::INFINITY };
         Ok(AdjointRc {

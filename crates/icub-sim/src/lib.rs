@@ -13,12 +13,14 @@ pub mod integrator;
 pub mod log;
 pub mod lqr;
 pub mod pd2;
+pub mod rc;
 pub mod record;
 pub mod reference;
 pub mod scenario;
 pub mod signal;
 pub mod sim;
 pub mod summary;
+pub mod tracking;
 
 pub use controller::{Controller, JointPd, Measurement};
 pub use record::{ImpactEvent, MemoryRecorder, NullRecorder, Outcome, Recorder, Sample, Summary};

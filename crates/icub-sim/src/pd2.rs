@@ -112,6 +112,8 @@ pub struct Pd2Params {
     /// Observer eigenvalue, `F = observer_pole · I` (`velocity = "observer"`; report: 0.9).
     pub observer_pole: f64,
     pub feedforward: Pd2Feedforward,
+    /// Design stage 2: the adjoint repetitive outer loop ([`crate::rc`]); none by default.
+    pub repetitive: Option<crate::rc::RcParams>,
 }
 
 impl Default for Pd2Params {
@@ -126,6 +128,7 @@ impl Default for Pd2Params {
             velocity_filter_tau_s: 0.002,
             observer_pole: 0.9,
             feedforward: Pd2Feedforward::Static,
+            repetitive: None,
         }
     }
 }
@@ -278,6 +281,26 @@ impl SecondOrderPd {
         &self.ref_gain
     }
 
+    /// Back to the state at construction (no rate history, observer not started).
+    pub fn reset(&mut self) {
+        self.prev_q = None;
+        self.v = Vector6::zeros();
+        self.pending = (Vector6::zeros(), Vector6::zeros());
+        self.just_impacted = false;
+        if let Some(o) = self.observer.as_mut() {
+            o.z = Vector6::zeros();
+            o.started = false;
+        }
+    }
+
+    /// The feedforward part of the torque at the measured pose `q` (N m): `g(q0)` or `g(q)`.
+    pub fn feedforward_torque(&self, q: &Vector6<f64>) -> Vector6<f64> {
+        match self.feedforward {
+            Pd2Feedforward::Static => self.tau0,
+            Pd2Feedforward::Gravity => self.model.gravity(q),
+        }
+    }
+
     /// The current rate estimate (rad/s): the last committed one.
     pub fn rate_estimate(&self) -> &Vector6<f64> {
         &self.v
@@ -312,11 +335,7 @@ impl Controller for SecondOrderPd {
             Pd2Structure::B => self.ref_gain * rr - self.kp * x - self.kd * v,
             Pd2Structure::C => self.kp * (self.ref_gain * rr - x) - self.kd * v,
         };
-        let ff = match self.feedforward {
-            Pd2Feedforward::Static => self.tau0,
-            Pd2Feedforward::Gravity => self.model.gravity(&y.q),
-        };
-        u + ff
+        u + self.feedforward_torque(&y.q)
     }
 
     fn applied(&mut self, tau: &Vector6<f64>) {

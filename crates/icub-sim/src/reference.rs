@@ -28,6 +28,11 @@ pub trait Reference {
 
     /// The reference `t_step_s` seconds after the current step began.
     fn sample(&self, t_step_s: f64) -> Result<RefSample, GaitError>;
+
+    /// The period (s) of a periodic reference (a repeated stride), `None` otherwise.
+    fn period_s(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// A constant pose: the reference of pure regulation experiments.

@@ -8,15 +8,17 @@ use icub_dynamics::{Model, Params, nalgebra::Vector6};
 use serde::{Deserialize, Serialize};
 
 use crate::controller::{Controller, Feedforward, JointPd};
-use crate::gait::{StaticGait, StaticGaitParams, StepGait, StepParams};
+use crate::gait::{HumanGait, HumanGaitOptions, StaticGait, StaticGaitParams, StepGait, StepParams};
 use crate::lqr::{LqrController, LqrParams};
 use crate::pd2::{Pd2Params, SecondOrderPd};
+use crate::rc::RepetitivePd;
 use crate::record::{Recorder, Summary};
 use crate::reference::{HoldPose, Reference};
 use crate::sim::{SimError, SimOptions, simulate};
+use crate::tracking::{TrackingReport, TrackingStats};
 
 /// The built-in scenarios: (name, TOML text). The first is the default.
-pub const BUILTIN: [(&str, &str); 7] = [
+pub const BUILTIN: [(&str, &str); 10] = [
     ("walk_pd", include_str!("../scenarios/walk_pd.toml")),
     ("static_walk_lqr", include_str!("../scenarios/static_walk_lqr.toml")),
     ("static_step_lqr", include_str!("../scenarios/static_step_lqr.toml")),
@@ -24,6 +26,9 @@ pub const BUILTIN: [(&str, &str); 7] = [
     ("walk_tipping", include_str!("../scenarios/walk_tipping.toml")),
     ("hold_pinned", include_str!("../scenarios/hold_pinned.toml")),
     ("fast_static_pd", include_str!("../scenarios/fast_static_pd.toml")),
+    ("human_pd", include_str!("../scenarios/human_pd.toml")),
+    ("human_pd_rc", include_str!("../scenarios/human_pd_rc.toml")),
+    ("human_pd_smoothed", include_str!("../scenarios/human_pd_smoothed.toml")),
 ];
 
 /// Name of the scenario `cargo run --release` runs.
@@ -79,6 +84,8 @@ pub enum GaitSpec {
     Static(StaticGaitParams),
     /// Hold a constant pose (rad).
     Hold { q_rad: [f64; 6] },
+    /// Winter's human stride, repeated (report section 8.5, [`HumanGait`]).
+    Human(HumanGaitOptions),
 }
 
 /// The controller.
@@ -91,7 +98,8 @@ pub enum ControllerSpec {
     PdGravity { kp: [f64; 6], kd: [f64; 6] },
     /// Report section 7: reduced-order observer + LQR with integral action ([`LqrController`]).
     Lqr(Box<LqrParams>),
-    /// Report section 8.2: the second-order PD design, structures of Figure 9 ([`SecondOrderPd`]).
+    /// Report section 8.2: the second-order PD design, structures of Figure 9 ([`SecondOrderPd`]);
+    /// with `[controller.repetitive]`, the adjoint repetitive outer loop of 8.3 ([`RepetitivePd`]).
     SecondOrderPd(Box<Pd2Params>),
 }
 
@@ -101,6 +109,27 @@ pub enum ControllerSpec {
 pub struct InitialSpec {
     pub q0: Option<[f64; 6]>,
     pub qd0: Option<[f64; 6]>,
+}
+
+/// Everything a run of a scenario reports.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunReport {
+    pub summary: Summary,
+    /// Per-period errors, mean torques and phase lag ([`crate::tracking`]), cut
+    /// at the gait's period (human gait) or over the whole run.
+    pub tracking: TrackingReport,
+    /// The repetitive loop's design, when there is one.
+    pub repetitive: Option<RcInfo>,
+    /// Things the user should know (e.g. a learning gain outside its bound).
+    pub warnings: Vec<String>,
+}
+
+/// The stage-2 design of a run ([`RepetitivePd`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RcInfo {
+    pub period_samples: usize,
+    pub taps: usize,
+    pub convergence: icub_control::Convergence,
 }
 
 /// Why a scenario cannot run.
@@ -120,6 +149,8 @@ pub enum ScenarioError {
     Pd2Design { scenario: String, source: crate::pd2::Pd2DesignError },
     #[error("scenario `{scenario}`: gait: {source}")]
     Gait { scenario: String, source: crate::reference::GaitError },
+    #[error("scenario `{scenario}`: gait: {source}")]
+    HumanGait { scenario: String, source: crate::gait::HumanGaitError },
     #[error("scenario `{scenario}`: `{field}` = {value} is invalid ({expected})")]
     Invalid { scenario: String, field: &'static str, value: f64, expected: &'static str },
     #[error(transparent)]
@@ -189,21 +220,37 @@ impl Scenario {
 
     /// Builds everything and runs it, feeding `recorder`.
     pub fn run(&self, base_dir: Option<&Path>, recorder: &mut dyn Recorder) -> Result<Summary, ScenarioError> {
+        self.run_report(base_dir, recorder).map(|r| r.summary)
+    }
+
+    /// [`Scenario::run`] with the tracking statistics, the repetitive design and warnings.
+    pub fn run_report(&self, base_dir: Option<&Path>, recorder: &mut dyn Recorder) -> Result<RunReport, ScenarioError> {
         let model = self.model(base_dir)?;
         let gait_err = |source| ScenarioError::Gait { scenario: self.name.clone(), source };
-        let (mut reference, start): (Box<dyn Reference>, Vector6<f64>) = match &self.gait {
+        let (mut reference, start, start_qd): (Box<dyn Reference>, Vector6<f64>, Vector6<f64>) = match &self.gait {
             GaitSpec::Step(p) => {
                 let g = StepGait::new(&model, *p).map_err(gait_err)?;
                 let q0 = g.initial_pose().map_err(gait_err)?;
-                (Box::new(g), q0)
+                (Box::new(g), q0, Vector6::zeros())
             }
             GaitSpec::Static(p) => {
                 let g = StaticGait::new(&model, *p).map_err(gait_err)?;
                 let q0 = g.initial_pose();
-                (Box::new(g), q0)
+                (Box::new(g), q0, Vector6::zeros())
             }
-            GaitSpec::Hold { q_rad } => (Box::new(HoldPose(Vector6::from(*q_rad))), Vector6::from(*q_rad)),
+            GaitSpec::Hold { q_rad } => {
+                (Box::new(HoldPose(Vector6::from(*q_rad))), Vector6::from(*q_rad), Vector6::zeros())
+            }
+            GaitSpec::Human(o) => {
+                let g = HumanGait::winter(*o)
+                    .map_err(|source| ScenarioError::HumanGait { scenario: self.name.clone(), source })?;
+                let (q0, qd0) = g.initial_state();
+                (Box::new(g), q0, qd0)
+            }
         };
+        let mut repetitive = None;
+        let mut warnings = Vec::new();
+        let pd2_err = |source| ScenarioError::Pd2Design { scenario: self.name.clone(), source };
         let mut controller: Box<dyn Controller> = match &self.controller {
             ControllerSpec::ComputedTorque { wn_rad_s, zeta } => {
                 self.positive("controller.wn_rad_s", *wn_rad_s)?;
@@ -222,14 +269,34 @@ impl Scenario {
                 LqrController::design(&model, p, self.sim.dt_control_s)
                     .map_err(|source| ScenarioError::Design { scenario: self.name.clone(), source })?,
             ),
-            ControllerSpec::SecondOrderPd(p) => Box::new(
-                SecondOrderPd::design(&model, p, self.sim.dt_control_s)
-                    .map_err(|source| ScenarioError::Pd2Design { scenario: self.name.clone(), source })?,
-            ),
+            ControllerSpec::SecondOrderPd(p) => match &p.repetitive {
+                None => Box::new(SecondOrderPd::design(&model, p, self.sim.dt_control_s).map_err(pd2_err)?),
+                Some(rc) => {
+                    let period = match rc.period_s.or(reference.period_s()) {
+                        Some(t) => t,
+                        None => {
+                            return Err(self.invalid(
+                                "controller.repetitive.period_s",
+                                f64::NAN,
+                                "a period (s): the gait has none",
+                            ));
+                        }
+                    };
+                    let c = RepetitivePd::design(&model, p, rc, period, self.sim.dt_control_s).map_err(pd2_err)?;
+                    let info =
+                        RcInfo { period_samples: c.period_samples(), taps: c.taps(), convergence: *c.convergence() };
+                    warnings.extend(info.convergence.warning());
+                    repetitive = Some(info);
+                    Box::new(c)
+                }
+            },
         };
         let q0 = self.initial.q0.map_or(start, Vector6::from);
-        let qd0 = self.initial.qd0.map_or(Vector6::zeros(), Vector6::from);
-        Ok(simulate(&model, &self.sim, reference.as_mut(), controller.as_mut(), q0, qd0, recorder)?)
+        let qd0 = self.initial.qd0.map_or(start_qd, Vector6::from);
+        let mut stats = TrackingStats::new(reference.period_s(), self.sim.dt_control_s);
+        let summary =
+            simulate(&model, &self.sim, reference.as_mut(), controller.as_mut(), q0, qd0, &mut (&mut stats, recorder))?;
+        Ok(RunReport { summary, tracking: stats.report(), repetitive, warnings })
     }
 
     fn positive(&self, field: &'static str, v: f64) -> Result<(), ScenarioError> {

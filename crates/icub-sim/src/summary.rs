@@ -5,6 +5,7 @@ use std::fmt::Write;
 use icub_dynamics::{JOINT_NAMES, Model, nalgebra::Vector6};
 
 use crate::record::Summary;
+use crate::scenario::RunReport;
 
 /// Masses, lengths, COM height and the linearised COG row (report eq. 240) of `model`.
 pub fn model_summary(model: &Model) -> String {
@@ -80,6 +81,50 @@ pub fn run_summary(name: &str, s: &Summary, wall_s: f64) -> String {
         let _ = writeln!(out, "\nall torques within the iCub's limits");
     } else {
         let _ = writeln!(out, "\nEXCEEDS THE ROBOT'S TORQUE LIMITS at: {}", over.join(", "));
+    }
+    out
+}
+
+/// The periodic-tracking part of a run: mean torques, the repetitive loop's
+/// design, the RMS error of every period and the phase lag (report section 8.5).
+pub fn tracking_summary(r: &RunReport) -> String {
+    let t = &r.tracking;
+    let mut out = String::new();
+    let _ = writeln!(out, "\n{:<14} {:>12} {:>12}", "joint", "mean |τ| Nm", "lag ms");
+    for (i, joint) in JOINT_NAMES.iter().enumerate() {
+        let lag = t.phase_lag_s.map_or("-".to_string(), |l| format!("{:.0}", l[i] * 1000.0));
+        let _ = writeln!(out, "{:<14} {:>12.2} {:>12}", joint, t.mean_abs_torque_nm[i], lag);
+    }
+    if let Some(rc) = &r.repetitive {
+        let c = &rc.convergence;
+        let _ = writeln!(
+            out,
+            "\nrepetitive control: period {} samples, adjoint {} taps, ||G|| = {:.4}, beta = {} (monotone below {:.4}: {})",
+            rc.period_samples,
+            rc.taps,
+            c.lifted_norm,
+            c.beta,
+            c.beta_max,
+            if c.is_monotone() { "yes" } else { "NO" }
+        );
+    }
+    if let Some(period) = t.period_s {
+        let _ = writeln!(out, "\nRMS error per period ({period:.3} s), all joints, rad:");
+        let cells: Vec<String> = t
+            .periods
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                format!("{}: {:.3e}{}", i + 1, p.rms_error_total_rad, if p.complete { "" } else { " (part)" })
+            })
+            .collect();
+        for chunk in cells.chunks(5) {
+            let _ = writeln!(out, "  {}", chunk.join("   "));
+        }
+        if let Some(rms) = t.rms_error_lag_removed_rad {
+            let cells: Vec<String> = rms.iter().map(|v| format!("{v:.2e}")).collect();
+            let _ = writeln!(out, "last period, lag removed, RMS per joint rad: {}", cells.join(" "));
+        }
     }
     out
 }

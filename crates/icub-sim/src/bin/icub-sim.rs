@@ -116,9 +116,13 @@ fn run(name: &str, out: Option<PathBuf>, csv: Option<PathBuf>, no_log: bool, qui
         all.push(Box::new(icub_sim::log::CsvRecorder::create(dir).map_err(|e| e.to_string())?));
     }
     let started = std::time::Instant::now();
-    let summary = scenario.run(base.as_deref(), &mut all).map_err(|e| e.to_string())?;
+    let report = scenario.run_report(base.as_deref(), &mut all).map_err(|e| e.to_string())?;
     let wall = started.elapsed().as_secs_f64();
-    print!("{}", icub_sim::summary::run_summary(&scenario.name, &summary, wall));
+    print!("{}", icub_sim::summary::run_summary(&scenario.name, &report.summary, wall));
+    print!("{}", icub_sim::summary::tracking_summary(&report));
+    for w in &report.warnings {
+        eprintln!("icub-sim: warning: {w}");
+    }
     if let Some(p) = mcap_path {
         println!("log: {}", p.display());
     }

@@ -787,4 +787,8 @@ impl Reference for HumanGait {
         }
         Ok(self.at(t_step_s))
     }
+
+    fn period_s(&self) -> Option<f64> {
+        Some(self.period_s)
+    }
 }
