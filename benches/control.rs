@@ -9,6 +9,9 @@
 //! - `control_step_pd`: one 1 ms step of the second-order PD of report 8.2
 //!   (`icub_sim::pd2::SecondOrderPd`, structure (a), filtered-difference
 //!   rates, static feedforward): `update` then `applied`, 6 × 6 gain matrices.
+//! - `control_step_pd_rc`: the same step of `human_pd_rc`'s controller
+//!   (`icub_sim::rc::RepetitivePd`): the PD plus the adjoint repetitive update
+//!   of eq. 248 (period 987 samples, 176 taps: a 6 × 1056 product per step).
 
 use std::hint::black_box;
 
@@ -18,6 +21,8 @@ use icub_control::{
 };
 use icub_dynamics::{Model, nalgebra::SVector, nalgebra::Vector6};
 use icub_sim::pd2::{Pd2Params, SecondOrderPd};
+use icub_sim::rc::RepetitivePd;
+use icub_sim::scenario::{ControllerSpec, Scenario};
 use icub_sim::{Controller, Measurement, RefSample};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -72,6 +77,30 @@ fn bench_control(c: &mut Criterion) {
             let rs = RefSample { q: *r, ..RefSample::default() };
             let tau = pd.update(0.0, black_box(&y), black_box(&rs));
             pd.applied(&tau);
+            black_box(tau)
+        })
+    });
+
+    let scenario = Scenario::builtin("human_pd_rc").unwrap();
+    let ControllerSpec::SecondOrderPd(p) = &scenario.controller else { panic!("human_pd_rc has a second-order PD") };
+    let rc_params = p.repetitive.clone().expect("human_pd_rc has [controller.repetitive]");
+    let mut rc = RepetitivePd::design(&Model::icub(), p, &rc_params, 0.987, dt).unwrap();
+    eprintln!("control_step_pd_rc: period {} samples, {} taps", rc.period_samples(), rc.taps());
+    // Run past the first period so the update works on a full history.
+    for i in 0..2000 {
+        let (q, r, _) = &samples[i & 255];
+        let tau =
+            rc.update(0.0, &Measurement { q: *q, qd: Vector6::zeros() }, &RefSample { q: *r, ..RefSample::default() });
+        rc.applied(&tau);
+    }
+    g.bench_function("control_step_pd_rc", |bch| {
+        bch.iter(|| {
+            k = (k + 1) & 255;
+            let (q, r, _) = &samples[k];
+            let y = Measurement { q: *q, qd: Vector6::zeros() };
+            let rs = RefSample { q: *r, ..RefSample::default() };
+            let tau = rc.update(0.0, black_box(&y), black_box(&rs));
+            rc.applied(&tau);
             black_box(tau)
         })
     });

@@ -205,7 +205,8 @@ fn dims(markov: &[DMatrix<f64>]) -> Result<(usize, usize)> {
 /// The monotone-convergence check of the learning gain: `0 < β < 2 / ‖G‖²`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Convergence {
-    /// `‖G‖₂` of the lifted plant over one period (with the controller's taps).
+    /// `‖G‖₂` of the lifted plant over one period (an upper bound when the
+    /// impulse response was truncated: [`AdjointRc::truncated`]).
     pub lifted_norm: f64,
     pub beta: f64,
     /// `2 / ‖G‖²`: the supremum of the gains with monotone convergence.
@@ -257,33 +258,46 @@ pub struct AdjointRc {
 
 impl AdjointRc {
     /// The controller for period `period` (samples) and learning gain `beta`,
-    /// from the plant's Markov parameters `G_1..G_L` (`L ≤ period − 1`; use
-    /// [`truncation_taps`] to shorten a long response). Computes the lifted
-    /// norm for the convergence check (does not fail on a large `beta`: see
-    /// [`AdjointRc::convergence`]).
+    /// from the plant's Markov parameters `G_1..G_L` (`L ≤ period − 1`).
+    /// Computes the lifted norm for the convergence check (does not fail on a
+    /// large `beta`: see [`AdjointRc::convergence`]).
     pub fn new(markov: &[DMatrix<f64>], period: usize, beta: f64) -> Result<AdjointRc> {
+        Self::truncated(markov, markov.len(), period, beta)
+    }
+
+    /// As [`AdjointRc::new`] with only the first `taps` Markov parameters in
+    /// the adjoint (see [`truncation_taps`]); the rest still count in the
+    /// convergence check, through `‖G‖ ≤ ‖G_{1..L}‖ + Σ_{j>L} ‖G_j‖_F`.
+    pub fn truncated(markov: &[DMatrix<f64>], taps: usize, period: usize, beta: f64) -> Result<AdjointRc> {
         let (p, m) = dims(markov)?;
+        if taps == 0 || taps > markov.len() {
+            return Err(ControlError::InvalidArgument {
+                arg: "taps",
+                reason: format!("{taps} taps of {} Markov parameters", markov.len()),
+            });
+        }
         if period < 2 {
             return Err(ControlError::InvalidArgument {
                 arg: "period",
                 reason: format!("a period of {period} samples is too short (>= 2)"),
             });
         }
-        if markov.len() >= period {
+        if taps >= period {
             return Err(ControlError::InvalidArgument {
                 arg: "markov",
                 reason: format!(
-                    "{} Markov parameters for a period of {period} samples: at most period - 1 keep the law causal",
-                    markov.len()
+                    "{taps} Markov parameters in the adjoint for a period of {period} samples: at most period - 1 keep the law causal"
                 ),
             });
         }
         if !beta.is_finite() {
             return Err(ControlError::NonFinite { arg: "beta", row: 0, col: 0, value: beta });
         }
+        let tail: f64 = markov[taps..].iter().map(|g| g.norm()).sum();
+        let markov = &markov[..taps];
         let taps = markov.len();
         let gt = FlatMarkov::new(markov, p, m).adjoint;
-        let norm = lifted_norm(markov, period)?;
+        let norm = lifted_norm(markov, period)? + tail;
         let beta_max = if norm > 0.0 { 2.0 / (norm * norm) } else { f64::INFINITY };
         Ok(AdjointRc {
             m,
@@ -376,20 +390,49 @@ impl AdjointRc {
     }
 }
 
-/// Dot product with four independent accumulators (lets the compiler keep
-/// several FMA chains in flight).
+/// `Σ a_i b_i` over the shorter of the two slices: the kernel of every product
+/// here. On x86-64 CPUs with AVX2 and FMA (detected at run time) it runs a
+/// build of the same loop with those instructions, about 3x faster for the
+/// adjoint's ~1000-long rows; results then differ from the portable build in
+/// the last bits (fused multiply-add rounds once).
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0; 4];
-    let (ca, ra) = a.as_chunks::<4>();
-    let (cb, rb) = b.as_chunks::<4>();
-    for (x, y) in ca.iter().zip(cb) {
-        for i in 0..4 {
-            acc[i] += x[i] * y[i];
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU supports the features `dot_avx2_fma` is compiled for (checked just above).
+            return unsafe { dot_avx2_fma(a, b) };
         }
     }
-    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    dot_lanes::<false>(a, b)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn dot_avx2_fma(a: &[f64], b: &[f64]) -> f64 {
+    dot_lanes::<true>(a, b)
+}
+
+/// Sixteen independent accumulators, enough to keep the multiply-add units
+/// busy (four AVX2 registers, or eight SSE2 ones); `FMA` selects `mul_add`,
+/// which is only fast where the instruction exists.
+#[inline(always)]
+fn dot_lanes<const FMA: bool>(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0; 16];
+    let (ca, ra) = a.as_chunks::<16>();
+    let (cb, rb) = b.as_chunks::<16>();
+    for (x, y) in ca.iter().zip(cb) {
+        for i in 0..16 {
+            acc[i] = if FMA { x[i].mul_add(y[i], acc[i]) } else { acc[i] + x[i] * y[i] };
+        }
+    }
+    let mut s = 0.0;
     for (x, y) in ra.iter().zip(rb) {
         s += x * y;
+    }
+    for pair in acc.as_chunks::<2>().0 {
+        s += pair[0] + pair[1];
     }
     s
 }
@@ -452,6 +495,19 @@ mod tests {
         bad[3] = DMatrix::zeros(2, 1);
         let e = AdjointRc::new(&bad, 100, 1.0).unwrap_err().to_string();
         assert!(e.contains("markov") && e.contains("2x1"), "{e}");
+    }
+
+    #[test]
+    fn dot_kernels_agree() {
+        let a: Vec<f64> = (0..1059).map(|i| ((i * 37 % 101) as f64 - 50.0) / 7.0).collect();
+        let b: Vec<f64> = (0..1059).map(|i| ((i * 53 % 97) as f64 - 48.0) / 3.0).collect();
+        let exact: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
+        for len in [0, 1, 15, 16, 17, 1000, 1059] {
+            let e: f64 = a[..len].iter().zip(&b[..len]).map(|(x, y)| x * y).sum();
+            assert!((dot(&a[..len], &b[..len]) - e).abs() <= 1e-12 * (1.0 + e.abs()), "len {len}");
+            assert!((dot_lanes::<false>(&a[..len], &b[..len]) - e).abs() <= 1e-12 * (1.0 + e.abs()));
+        }
+        assert!((dot(&a, &b) - exact).abs() < 1e-9);
     }
 
     #[test]
