@@ -51,6 +51,9 @@ maturin develop --release -m py/Cargo.toml
 echo "py-test: stubtest icub_walk._native"
 python -m mypy.stubtest icub_walk._native
 
+echo "py-test: mypy py/python/icub_walk (the Python layer against the stubs)"
+python -m mypy py/python/icub_walk --ignore-missing-imports
+
 echo "py-test: pytest py/tests"
 pytest py/tests -q "$@"
 

@@ -103,6 +103,15 @@ fn out<'py>(py: Python<'py>, m: &DMatrix<f64>) -> Bound<'py, PyArray2<f64>> {
 fn c2d<'py>(py: Python<'py>, A: &Bound<'py, PyAny>, B: &Bound<'py, PyAny>, dt: f64) -> PyResult<Zoh<'py>> {
     let a = matrix(A, "A")?;
     let b = matrix(B, "B")?;
+    // The exponential's scaling step count grows with log2 of the norm of [A, B] dt: an
+    // infinite norm (finite entries whose product with dt overflows) would make it loop
+    // for minutes, so that input is refused here.
+    let scale = a.iter().chain(b.iter()).fold(0.0_f64, |m, v| m.max(v.abs())) * dt;
+    if dt.is_finite() && dt > 0.0 && !scale.is_finite() {
+        return Err(PyValueError::new_err(format!(
+            "A, B, dt: the entries times dt overflow (max |entry| * dt = {scale}); expected finite"
+        )));
+    }
     let (phi, gamma) = icub_control::c2d(&a, &b, dt).map_err(|e| control_error(py, &e))?;
     Ok((out(py, &phi), out(py, &gamma)))
 }

@@ -395,7 +395,7 @@ def walk_animation(runs: Runs, out: Path, fps: float = 20.0, max_frames: Optiona
 
     anim = FuncAnimation(fig, draw, frames=frames, blit=True)
     path = out / "walk_pd.gif"
-    anim.save(path, writer=PillowWriter(fps=fps), dpi=90)
+    anim.save(path, writer=PillowWriter(fps=max(1, round(fps))), dpi=90)
     plt.close(fig)
     return [path]
 
@@ -468,7 +468,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--only", default="", help=f"comma-separated figure ids, of {','.join(FIGURES)} (default all)")
     ap.add_argument("--max-duration", type=float, default=None, metavar="S",
                     help="cap every scenario's simulated time at S seconds (quick checks)")
-    ap.add_argument("--fps", type=float, default=20.0, help="frames per second of the walk GIF (default 20)")
+    ap.add_argument("--fps", type=int, default=20, help="frames per second of the walk GIF (default 20)")
     ap.add_argument("--max-frames", type=int, default=None, help="at most this many GIF frames")
     args = ap.parse_args(argv)
     only = [s.strip() for s in args.only.split(",") if s.strip()]
