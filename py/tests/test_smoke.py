@@ -71,3 +71,12 @@ def test_model_is_immutable():
         pass
     else:  # pragma: no cover
         raise AssertionError("Model.params must be read-only")
+
+
+def test_every_public_name_is_tested():
+    """Each name of icub_walk.__all__ appears as ``iw.<name>`` in some test file."""
+    from pathlib import Path
+
+    text = "\n".join(p.read_text() for p in Path(__file__).resolve().parent.glob("test_*.py"))
+    missing = [name for name in iw.__all__ if f"iw.{name}" not in text]
+    assert not missing, f"public names without a test: {missing}"
