@@ -92,7 +92,7 @@ def test_round_trip_pinned_run_with_saturation(tmp_path):
     assert_same_run(r, iw.read_mcap(str(path)), same_scenario_name=False)
 
 
-@pytest.mark.parametrize("name", ["walk_pd", "fast_static_pd"])
+@pytest.mark.parametrize("name", ["walk_pd", "fast_static_pd", "static_step_lqr", "hold_pinned"])
 def test_simulate_equals_the_cli_run(icub_sim, tmp_path, name):
     """`icub-sim run NAME --out F` and iw.simulate(NAME): the same numbers, bit for bit."""
     out = tmp_path / f"{name}.mcap"
