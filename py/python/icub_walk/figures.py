@@ -298,7 +298,8 @@ def fig19(runs: Runs, out: Path) -> list[Path]:
         d = _lag_samples(r.q_ref[half:, j], r.q[half:, j], int(0.2 / dt))
         ax.plot(r.t, r.q_ref[:, j], "r:", lw=1.6, label="reference")
         ax.plot(r.t, r.q[:, j], "b-", lw=0.8, alpha=0.5, label="actual")
-        ax.plot(r.t[: r.n - d], r.q[d:, j], "k-", lw=1.0, label=f"actual shifted by −{d * dt * 1e3:.0f} ms")
+        shift = f"actual shifted back by {d * dt * 1e3:.0f} ms" if d else "actual (best shift: 0 ms)"
+        ax.plot(r.t[: r.n - d], r.q[d:, j], "k-", lw=1.0, label=shift)
         ax.set_ylabel("angle (rad)")
         ax.legend(loc="upper right", fontsize=8)
     return [_save(fig, out / "fig19_human_pd_phase_shift.png")]
@@ -317,14 +318,38 @@ def fig21(runs: Runs, out: Path) -> list[Path]:
 def fig22(runs: Runs, out: Path) -> list[Path]:
     a, b = runs("human_pd"), runs("human_pd_smoothed")
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(10, 4))
-    ax.plot(a.t, a.q_ref[:, 0], "r-", lw=1.2, label="original ankle reference (human_pd)")
-    ax.plot(b.t, b.q_ref[:, 0], "b--", lw=1.2, label="modified ankle reference (human_pd_smoothed)")
-    ax.set_title("Figure 22: original and modified (smoothed) stance-ankle reference θ1")
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("angle (rad)")
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize=8)
+    fig = plt.figure(figsize=(11, 7))
+    top = fig.add_subplot(2, 1, 1)
+    za = fig.add_subplot(2, 2, 3)
+    zr = fig.add_subplot(2, 2, 4)
+    fig.suptitle("Figure 22: original and modified (smoothed) stance-ankle reference θ1")
+    top.plot(a.t, a.q_ref[:, 0], "r-", lw=1.2, label="original ankle reference (human_pd)")
+    top.plot(b.t, b.q_ref[:, 0], "b--", lw=1.2, label="modified ankle reference (human_pd_smoothed)")
+    top.set_ylabel("angle (rad)")
+    # Zoom on the first stride boundary: where the two references first differ.
+    n = min(a.n, b.n)
+    diff = np.nonzero(np.abs(a.q_ref[:n, 0] - b.q_ref[:n, 0]) > 1e-12)[0]
+    if diff.size:
+        i0 = int(diff[0])
+        gap = np.nonzero(np.diff(diff) > 1)[0]
+        i1 = int(diff[gap[0]]) if gap.size else int(diff[-1])
+        pad = max(20, (i1 - i0) // 2)
+        k = slice(max(0, i0 - pad), min(n, i1 + pad))
+        top.axvspan(a.t[i0], a.t[i1], color="0.85", label="modified window (zoomed below)")
+    else:
+        k = slice(0, n)
+    za.plot(a.t[k], a.q_ref[k, 0], "r-", lw=1.4, label="original")
+    za.plot(b.t[k], b.q_ref[k, 0], "b--", lw=1.4, label="modified")
+    za.set_ylabel("angle (rad)")
+    za.set_title("angle at the stride boundary", fontsize=10)
+    zr.plot(a.t[k], a.qd_ref[k, 0], "r-", lw=1.4, label="original")
+    zr.plot(b.t[k], b.qd_ref[k, 0], "b--", lw=1.4, label="modified")
+    zr.set_ylabel("rate (rad/s)")
+    zr.set_title("reference rate at the stride boundary", fontsize=10)
+    for ax in (top, za, zr):
+        ax.set_xlabel("time (s)")
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="best", fontsize=8)
     return [_save(fig, out / "fig22_ankle_reference_smoothed.png")]
 
 
