@@ -8,45 +8,63 @@ use nalgebra::{SMatrix, SVector};
 /// Solves `M x = b` for symmetric positive-definite `M` (only its lower
 /// triangle is read). `None` if a pivot is not positive (or not finite):
 /// `M` is then numerically not positive definite.
-#[inline]
+#[inline(always)]
 pub fn solve_spd<const N: usize>(m: &SMatrix<f64, N, N>, b: &SVector<f64, N>) -> Option<SVector<f64, N>> {
     // M = L D Lᵀ with unit lower-triangular L, stored in place of the lower triangle.
+    // Every loop runs over 0..N with the triangular bound as a condition: the trip
+    // counts are then constants, the nest unrolls completely and the conditions fold
+    // away (with `0..j` bounds LLVM kept the loops). Same operations in the same order.
     let mut l = [[0.0f64; N]; N];
     let mut d = [0.0f64; N];
+    let mut d_inv = [0.0f64; N];
     for j in 0..N {
         let mut dj = m[(j, j)];
-        for k in 0..j {
-            dj -= l[j][k] * l[j][k] * d[k];
+        for k in 0..N {
+            if k < j {
+                dj -= l[j][k] * l[j][k] * d[k];
+            }
         }
-        if dj.is_nan() || dj <= 0.0 || dj.is_infinite() {
+        // Rejects NaN too (the comparison is false).
+        if !(dj > 0.0 && dj < f64::INFINITY) {
             return None;
         }
         d[j] = dj;
         let inv = 1.0 / dj;
-        for i in (j + 1)..N {
-            let mut v = m[(i, j)];
-            for k in 0..j {
-                v -= l[i][k] * l[j][k] * d[k];
+        d_inv[j] = inv;
+        for i in 0..N {
+            if i > j {
+                let mut v = m[(i, j)];
+                for k in 0..N {
+                    if k < j {
+                        v -= l[i][k] * l[j][k] * d[k];
+                    }
+                }
+                l[i][j] = v * inv;
             }
-            l[i][j] = v * inv;
         }
     }
     // L y = b, D z = y, Lᵀ x = z.
     let mut x = [0.0f64; N];
     for i in 0..N {
         let mut v = b[i];
-        for k in 0..i {
-            v -= l[i][k] * x[k];
+        for k in 0..N {
+            if k < i {
+                v -= l[i][k] * x[k];
+            }
         }
         x[i] = v;
     }
+    // Multiplying by the reciprocals of the factorisation keeps six divisions off the critical path.
     for i in 0..N {
-        x[i] /= d[i];
+        x[i] *= d_inv[i];
     }
-    for i in (0..N).rev() {
+    for ii in 0..N {
+        let i = N - 1 - ii;
         let mut v = x[i];
-        for k in (i + 1)..N {
-            v -= l[k][i] * x[k];
+        for k in 0..N {
+            if k > i {
+                v -= l[k][i] * x[k];
+            }
         }
         x[i] = v;
     }

@@ -62,7 +62,15 @@ pub struct Model {
     coulomb: Vector6<f64>,
     /// Six links plus the stance foot (kg).
     total_mass_kg: f64,
+    /// The angle tree is [`ICUB_ANGLE_EDGES`] (always, for the lumped links of
+    /// [`lumped_links`]; checked at construction), so the mass matrix can use the constant.
+    icub_edges: bool,
+    /// Some joint has Coulomb friction.
+    has_coulomb: bool,
 }
+
+/// The angle tree of the six links, leaves first: `(k, angle_parent(k))` (report Figure 1).
+const ICUB_ANGLE_EDGES: [(usize, usize); 5] = [(5, 4), (4, 2), (3, 2), (2, 1), (1, 0)];
 
 impl Model {
     /// Validates `params` and precomputes the closed-form coefficients.
@@ -75,7 +83,11 @@ impl Model {
         let armature = Vector6::from(j.armature_kgm2);
         let t_inv = tree.angle_map_inverse();
         let armature_abs = t_inv.transpose() * Matrix6::from_diagonal(&armature) * t_inv;
+        let icub_edges = tree.angle_edges() == ICUB_ANGLE_EDGES;
+        let has_coulomb = j.coulomb_nm.iter().any(|&c| c != 0.0);
         Ok(Model {
+            icub_edges,
+            has_coulomb,
             armature,
             armature_abs,
             viscous: Vector6::from(j.viscous_nms_per_rad),
@@ -117,13 +129,18 @@ impl Model {
 
     /// Joint-space mass matrix `M(q)` (kg m^2, 6 × 6), symmetric positive
     /// definite, armature included on the diagonal. Report eq. 2-37.
+    #[inline]
     pub fn mass_matrix(&self, q: &Vector6<f64>) -> Matrix6<f64> {
         self.mass_matrix_trig(&self.tree.trig(q))
     }
 
-    #[inline]
+    #[inline(always)]
     fn mass_matrix_trig(&self, tr: &Trig<NJ>) -> Matrix6<f64> {
-        let mut m = self.tree.mass_matrix(tr);
+        let mut m = if self.icub_edges {
+            self.tree.mass_matrix_with_edges(tr, &ICUB_ANGLE_EDGES)
+        } else {
+            self.tree.mass_matrix(tr)
+        };
         for i in 0..NJ {
             m[(i, i)] += self.armature[i];
         }
@@ -147,9 +164,13 @@ impl Model {
 
     /// Joint friction `F(q̇)`: viscous `b q̇` plus Coulomb `f_c sign(q̇)` (or
     /// `f_c tanh(q̇ / v)` with a smoothing velocity `v`), N m. The report's G(q̇) of eq. 1.
+    #[inline]
     pub fn friction(&self, qd: &Vector6<f64>) -> Vector6<f64> {
         let v = self.params.joints.coulomb_smoothing_rad_s;
         let mut f = self.viscous.component_mul(qd);
+        if !self.has_coulomb {
+            return f;
+        }
         for i in 0..NJ {
             if self.coulomb[i] != 0.0 {
                 let s = if v > 0.0 { (qd[i] / v).tanh() } else { sign0(qd[i]) };
@@ -168,6 +189,7 @@ impl Model {
     /// Forward dynamics `q̈ = M⁻¹ (τ − B q̇ − F − g)` (rad/s^2), by an `LDLᵀ` solve.
     ///
     /// Fails on a non-finite input (naming it), or if `M(q)` is numerically not positive definite.
+    #[inline]
     pub fn forward_dynamics(&self, q: &Vector6<f64>, qd: &Vector6<f64>, tau: &Vector6<f64>) -> Result<Vector6<f64>> {
         check_finite("q", q)?;
         check_finite("qd", qd)?;
@@ -269,7 +291,16 @@ impl Model {
 }
 
 /// The first non-finite entry of an input, as an error naming it.
+#[inline(always)]
 pub(crate) fn check_finite(what: &'static str, v: &Vector6<f64>) -> Result<()> {
+    // x * 0 is 0 for finite x and NaN for ±inf and NaN: one branch-free pass in the common case.
+    let mut probe = 0.0;
+    for x in v.iter() {
+        probe += x * 0.0;
+    }
+    if probe == 0.0 {
+        return Ok(());
+    }
     match v.iter().position(|x| !x.is_finite()) {
         Some(index) => Err(DynamicsError::NonFiniteInput { what, index, value: v[index] }),
         None => Ok(()),

@@ -25,6 +25,20 @@
 
 use nalgebra::{SMatrix, SVector, Vector2};
 
+/// `m v` for a small fixed-size matrix, column by column (sums in column order),
+/// written out so it unrolls and vectorises whatever nalgebra's generic product does.
+#[inline(always)]
+fn matvec<const N: usize>(m: &SMatrix<f64, N, N>, v: &SVector<f64, N>) -> SVector<f64, N> {
+    let mut y = [0.0f64; N];
+    for j in 0..N {
+        let vj = v[j];
+        for (i, yi) in y.iter_mut().enumerate() {
+            *yi += m[(i, j)] * vj;
+        }
+    }
+    SVector::from(y)
+}
+
 /// Unit vector along a link of absolute angle `a` (rad): `e(a) = (sin a, cos a)`, in (x, z).
 #[inline]
 pub fn e(a: f64) -> Vector2<f64> {
@@ -91,12 +105,12 @@ pub struct Trig<const N: usize> {
 
 impl<const N: usize> Trig<N> {
     /// `cos(a_i - a_j)`
-    #[inline]
+    #[inline(always)]
     pub fn cos_diff(&self, i: usize, j: usize) -> f64 {
         self.cos[i] * self.cos[j] + self.sin[i] * self.sin[j]
     }
     /// `sin(a_i - a_j)`
-    #[inline]
+    #[inline(always)]
     pub fn sin_diff(&self, i: usize, j: usize) -> f64 {
         self.sin[i] * self.cos[j] - self.cos[i] * self.sin[j]
     }
@@ -109,6 +123,16 @@ pub struct PlanarTree<const N: usize> {
     /// `a = T q + a0` (constant), and `T⁻¹` (T is lower triangular with ±1 on the diagonal).
     t: SMatrix<f64, N, N>,
     t_inv: SMatrix<f64, N, N>,
+    /// `Tᵀ` and `T⁻ᵀ`, stored for the matrix-vector products of the maps. Every
+    /// entry of the four is 0 or ±1, so the products are exact sums of the inputs.
+    t_tr: SMatrix<f64, N, N>,
+    t_inv_tr: SMatrix<f64, N, N>,
+    /// `sign_i sign_j`.
+    sign_outer: SMatrix<f64, N, N>,
+    /// `(k, angle_parent(k))` for every link with an angle parent, leaves first
+    /// (decreasing `k`); the first `n_edges` entries are used.
+    edges: [(usize, usize); N],
+    n_edges: usize,
     a0: SVector<f64, N>,
     /// Kinetic-energy coefficients: `P` symmetric, `Q` antisymmetric (kg m^2).
     p: SMatrix<f64, N, N>,
@@ -183,7 +207,32 @@ impl<const N: usize> PlanarTree<N> {
         }
         // Lower triangular with diagonal entries ±1 (signs are checked by the callers' validation).
         let t_inv = t.try_inverse().expect("angle map T is triangular with a nonzero diagonal");
-        PlanarTree { links, t, t_inv, a0, p, q, grav_cos, grav_sin, gravity_m_s2, ancestors }
+        let sign_outer = SMatrix::<f64, N, N>::from_fn(|i, j| links[i].sign * links[j].sign);
+        let mut edges = [(0, 0); N];
+        let mut n_edges = 0;
+        for k in (0..N).rev() {
+            if let Some(r) = links[k].angle_parent {
+                edges[n_edges] = (k, r);
+                n_edges += 1;
+            }
+        }
+        PlanarTree {
+            links,
+            t,
+            t_inv,
+            t_tr: t.transpose(),
+            t_inv_tr: t_inv.transpose(),
+            sign_outer,
+            edges,
+            n_edges,
+            a0,
+            p,
+            q,
+            grav_cos,
+            grav_sin,
+            gravity_m_s2,
+            ancestors,
+        }
     }
 
     pub fn links(&self) -> &[Link; N] {
@@ -216,57 +265,32 @@ impl<const N: usize> PlanarTree<N> {
         self.ancestors[k][j]
     }
 
-    /// `T v` by one pass over the angle tree: `(T v)_k = (T v)_{angle_parent(k)} + sign_k v_k`.
-    #[inline]
+    /// `T v` (the angle map's linear part).
+    #[inline(always)]
     pub fn map(&self, v: &SVector<f64, N>) -> SVector<f64, N> {
-        let mut a = SVector::<f64, N>::zeros();
-        for k in 0..N {
-            let base = self.links[k].angle_parent.map_or(0.0, |r| a[r]);
-            a[k] = base + self.links[k].sign * v[k];
-        }
-        a
+        matvec(&self.t, v)
     }
 
-    /// `Tᵀ v`: `(Tᵀ v)_j = sign_j Σ_{k in the angle subtree of j} v_k`, accumulated leaves first.
-    #[inline]
+    /// `Tᵀ v`: `(Tᵀ v)_j = sign_j Σ_{k in the angle subtree of j} v_k`.
+    #[inline(always)]
     pub fn map_transpose(&self, v: &SVector<f64, N>) -> SVector<f64, N> {
-        let mut u = *v;
-        for k in (0..N).rev() {
-            if let Some(r) = self.links[k].angle_parent {
-                u[r] += u[k];
-            }
-        }
-        for k in 0..N {
-            u[k] *= self.links[k].sign;
-        }
-        u
+        matvec(&self.t_tr, v)
     }
 
     /// `T⁻¹ w`: `(T⁻¹ w)_k = sign_k (w_k − w_{angle_parent(k)})` (signs are ±1).
-    #[inline]
+    #[inline(always)]
     pub fn map_inverse(&self, w: &SVector<f64, N>) -> SVector<f64, N> {
-        SVector::<f64, N>::from_fn(|k, _| {
-            let base = self.links[k].angle_parent.map_or(0.0, |r| w[r]);
-            self.links[k].sign * (w[k] - base)
-        })
+        matvec(&self.t_inv, w)
     }
 
     /// `T⁻ᵀ v`: `(T⁻ᵀ v)_j = sign_j v_j − Σ_{angle_parent(k) = j} sign_k v_k`.
-    #[inline]
+    #[inline(always)]
     pub fn map_inverse_transpose(&self, v: &SVector<f64, N>) -> SVector<f64, N> {
-        let mut u = SVector::<f64, N>::zeros();
-        for k in 0..N {
-            let sv = self.links[k].sign * v[k];
-            u[k] += sv;
-            if let Some(r) = self.links[k].angle_parent {
-                u[r] -= sv;
-            }
-        }
-        u
+        matvec(&self.t_inv_tr, v)
     }
 
     /// Absolute angles and their sines/cosines: `a = T q + a0` (rad).
-    #[inline]
+    #[inline(always)]
     pub fn trig(&self, q: &SVector<f64, N>) -> Trig<N> {
         let a = self.map(q) + self.a0;
         let (sin, cos) = crate::trig::sin_cos_n(&a.into());
@@ -274,13 +298,13 @@ impl<const N: usize> PlanarTree<N> {
     }
 
     /// Absolute angular velocities `ȧ = T q̇` (rad/s).
-    #[inline]
+    #[inline(always)]
     pub fn abs_rates(&self, qd: &SVector<f64, N>) -> SVector<f64, N> {
         self.map(qd)
     }
 
     /// Mass matrix in absolute angles: `M_a,ij = P_ij cos(a_i - a_j) + Q_ij sin(a_i - a_j)` (kg m^2).
-    #[inline]
+    #[inline(always)]
     pub fn mass_matrix_abs(&self, tr: &Trig<N>) -> SMatrix<f64, N, N> {
         let mut m = SMatrix::<f64, N, N>::zeros();
         for i in 0..N {
@@ -296,7 +320,7 @@ impl<const N: usize> PlanarTree<N> {
 
     /// `M_a` and the velocity terms `S (ȧ ∘ ȧ)` together, sharing each
     /// `cos(a_i − a_j)`, `sin(a_i − a_j)` (the forward-dynamics hot path).
-    #[inline]
+    #[inline(always)]
     pub fn mass_matrix_and_bias_abs(
         &self,
         tr: &Trig<N>,
@@ -336,7 +360,7 @@ impl<const N: usize> PlanarTree<N> {
     }
 
     /// Gravity torques in absolute angles, `g_a = dV/da` (N m).
-    #[inline]
+    #[inline(always)]
     pub fn gravity_abs(&self, tr: &Trig<N>) -> SVector<f64, N> {
         let mut g = SVector::<f64, N>::zeros();
         for j in 0..N {
@@ -349,29 +373,36 @@ impl<const N: usize> PlanarTree<N> {
     /// exactly symmetric (the lower triangle is mirrored).
     #[inline]
     pub fn mass_matrix(&self, tr: &Trig<N>) -> SMatrix<f64, N, N> {
+        self.mass_matrix_with_edges(tr, &self.edges[..self.n_edges])
+    }
+
+    /// The angle tree's edges `(k, angle_parent(k))`, leaves first.
+    pub fn angle_edges(&self) -> &[(usize, usize)] {
+        &self.edges[..self.n_edges]
+    }
+
+    /// [`PlanarTree::mass_matrix`] with the angle tree's edges given by the
+    /// caller, who must pass exactly [`PlanarTree::angle_edges`]. A caller that
+    /// knows its topology passes a constant: the loops then unroll with
+    /// constant indices and the matrix stays in registers (`Model` does).
+    #[inline(always)]
+    pub fn mass_matrix_with_edges(&self, tr: &Trig<N>, edges: &[(usize, usize)]) -> SMatrix<f64, N, N> {
+        debug_assert_eq!(edges, self.angle_edges());
         // Tᵀ M_a T in place with the tree structure: column j of T is sign_j times the
         // indicator of j's angle subtree, so M_a T sums columns over subtrees (leaves
         // first), and Tᵀ (·) does the same over rows.
         let mut m = self.mass_matrix_abs(tr);
-        for k in (0..N).rev() {
-            if let Some(r) = self.links[k].angle_parent {
-                for i in 0..N {
-                    m[(i, r)] += m[(i, k)];
-                }
+        for &(k, r) in edges {
+            for i in 0..N {
+                m[(i, r)] += m[(i, k)];
             }
         }
-        for k in (0..N).rev() {
-            if let Some(r) = self.links[k].angle_parent {
-                for j in 0..N {
-                    m[(r, j)] += m[(k, j)];
-                }
-            }
-        }
-        for i in 0..N {
+        for &(k, r) in edges {
             for j in 0..N {
-                m[(i, j)] *= self.links[i].sign * self.links[j].sign;
+                m[(r, j)] += m[(k, j)];
             }
         }
+        m.component_mul_assign(&self.sign_outer);
         for i in 0..N {
             for j in 0..i {
                 m[(j, i)] = m[(i, j)];

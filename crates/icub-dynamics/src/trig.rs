@@ -2,7 +2,8 @@
 //!
 //! `f64::sin_cos` calls the C library twice; the closed form needs six pairs
 //! per evaluation, and they were most of its cost. This computes both at once:
-//! Cody-Waite reduction by π/2 (a two-part π/2, exact for |k| < 2^20), then the
+//! Cody-Waite reduction by π/2 (a two-part π/2, exact for |k| < 2^20; `k` is
+//! rounded by the `1.5 · 2^52` trick, so the batched form vectorises), then the
 //! minimax polynomials of fdlibm's `__kernel_sin` / `__kernel_cos` on
 //! [−π/4, π/4] (coefficients from FreeBSD msun `k_sin.c`, `k_cos.c`, Sun
 //! Microsystems 1993). Accuracy: within 2 ulp of `f64::sin_cos` for |x| < 1e5
@@ -48,13 +49,10 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if x.is_nan() || x.abs() >= 1e5 {
         return x.sin_cos();
     }
-    // Round to nearest by truncation (f64::round is a libm call on baseline x86-64).
-    let y = x * TWO_OVER_PI;
-    let ki = (y + if y >= 0.0 { 0.5 } else { -0.5 }) as i64;
-    let k = ki as f64;
+    let (k, quadrant) = round_quadrant(x * TWO_OVER_PI);
     let r = (x - k * PIO2_HI) - k * PIO2_LO;
     let (s, c) = kernel(r);
-    match ki & 3 {
+    match quadrant & 3 {
         0 => (s, c),
         1 => (c, -s),
         2 => (-s, -c),
@@ -62,28 +60,40 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
+/// `1.5 · 2^52`: adding it rounds a float of magnitude below `2^51` to an
+/// integer (to nearest, ties to even) held in the low mantissa bits.
+const ROUND: f64 = 6_755_399_441_055_744.0;
+
+/// `y` rounded to the nearest integer `k` (ties to even), and `k mod 4` in the
+/// low two bits of the second value. Branch-free and free of float-to-int
+/// conversions (which are saturating in Rust and do not vectorise): `y + ROUND`
+/// holds `2^51 + k` in its mantissa, and `2^51` is a multiple of 4.
+#[inline(always)]
+fn round_quadrant(y: f64) -> (f64, u64) {
+    let shifted = y + ROUND;
+    (shifted - ROUND, shifted.to_bits())
+}
+
 /// `(sin x_i, cos x_i)` for every entry, branch-free in the common case so the
 /// compiler can run the lanes side by side; entries outside |x| < 1e5 (or NaN)
 /// are redone by [`sin_cos`]'s fallback.
-#[inline]
+#[inline(always)]
 pub fn sin_cos_n<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
     let mut sin = [0.0; N];
     let mut cos = [0.0; N];
     let mut odd = false;
     for i in 0..N {
         let xi = x[i];
-        let y = xi * TWO_OVER_PI;
-        // Round to nearest through i32 (exact for |x| < 1e5; the rest is fixed below).
-        let ki = (y + 0.5f64.copysign(y)) as i32;
-        let k = ki as f64;
+        let (k, quadrant) = round_quadrant(xi * TWO_OVER_PI);
         let r = (xi - k * PIO2_HI) - k * PIO2_LO;
         let (s, c) = kernel(r);
         // Quadrant: odd quadrants swap sin and cos (with a sign), quadrants 2 and 3 negate both.
-        // Selects, not arithmetic blends (s + (c - s) is not exactly c); they compile to blends.
-        let swap = ki & 1 != 0;
-        let sign = if ki & 2 != 0 { -1.0 } else { 1.0 };
-        sin[i] = sign * if swap { c } else { s };
-        cos[i] = sign * if swap { -s } else { c };
+        // Bit selects on the IEEE patterns (exact, and SSE2 has every operation they need).
+        let swap = 0u64.wrapping_sub(quadrant & 1);
+        let negate = (quadrant & 2) << 62;
+        let (sb, cb, msb) = (s.to_bits(), c.to_bits(), (-s).to_bits());
+        sin[i] = f64::from_bits(((sb & !swap) | (cb & swap)) ^ negate);
+        cos[i] = f64::from_bits(((cb & !swap) | (msb & swap)) ^ negate);
         odd |= xi.is_nan() || xi.abs() >= 1e5;
     }
     if odd {
