@@ -9,6 +9,7 @@ pub mod balance;
 pub mod controller;
 pub mod feasibility;
 pub mod gait;
+pub mod gait_search;
 pub mod integrator;
 pub mod log;
 pub mod lqr;

@@ -17,8 +17,8 @@ use crate::reference::{HoldPose, Reference};
 use crate::sim::{SimError, SimOptions, simulate};
 use crate::tracking::{TrackingReport, TrackingStats};
 
-/// The built-in scenarios: (name, TOML text). The first is the default.
-pub const BUILTIN: [(&str, &str); 10] = [
+/// The built-in scenarios: (name, TOML text); [`DEFAULT_SCENARIO`] is the default.
+pub const BUILTIN: [(&str, &str); 11] = [
     ("walk_pd", include_str!("../scenarios/walk_pd.toml")),
     ("static_walk_lqr", include_str!("../scenarios/static_walk_lqr.toml")),
     ("static_step_lqr", include_str!("../scenarios/static_step_lqr.toml")),
@@ -29,10 +29,11 @@ pub const BUILTIN: [(&str, &str); 10] = [
     ("human_pd", include_str!("../scenarios/human_pd.toml")),
     ("human_pd_rc", include_str!("../scenarios/human_pd_rc.toml")),
     ("human_pd_smoothed", include_str!("../scenarios/human_pd_smoothed.toml")),
+    ("human_icub_rc", include_str!("../scenarios/human_icub_rc.toml")),
 ];
 
 /// Name of the scenario `cargo run --release` runs.
-pub const DEFAULT_SCENARIO: &str = "walk_pd";
+pub const DEFAULT_SCENARIO: &str = "human_icub_rc";
 
 /// A scenario file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

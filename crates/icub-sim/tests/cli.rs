@@ -1,6 +1,7 @@
-//! The `icub-sim` binary as a user runs it: the default scenario walks and
-//! writes a readable MCAP whose impacts agree with the printed summary; bad
-//! scenarios fail with a message naming the problem.
+//! The `icub-sim` binary as a user runs it: the default scenario (the scaled
+//! human gait with repetitive control) and `walk_pd` write readable MCAP logs
+//! that agree with the printed summary; bad scenarios fail with a message
+//! naming the problem.
 
 use std::process::Command;
 
@@ -15,10 +16,37 @@ fn tmp(name: &str) -> std::path::PathBuf {
 }
 
 #[test]
-fn default_run_walks_and_logs() {
+fn default_run_learns_the_gait_within_the_limits() {
     let dir = tmp("default");
+    let out = dir.join("default.mcap");
+    let o = icub_sim().args(["run", "-q", "--out"]).arg(&out).output().unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{text}\n{}", String::from_utf8_lossy(&o.stderr));
+    assert!(text.contains("scenario: human_icub_rc") && text.contains("outcome: completed"), "{text}");
+    assert!(text.contains("all torques within the iCub's limits"), "{text}");
+    assert!(text.contains("RMS error per period (3.000 s)") && text.contains("beta = 1 (monotone below"), "{text}");
+    assert!(o.stderr.is_empty(), "no warning: {}", String::from_utf8_lossy(&o.stderr));
+    let log = icub_sim::log::read_mcap(&out).unwrap();
+    assert!(log.is_complete());
+    assert_eq!(log.samples.len(), 15_000);
+    // The last stride tracks to a few hundredths of a milliradian.
+    let last = &log.samples[12_000..];
+    let ms: f64 = last.iter().map(|s| (s.q_ref - s.q).norm_squared()).sum::<f64>() / (6.0 * last.len() as f64);
+    assert!(ms.sqrt() < 1e-4, "{}", ms.sqrt());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn walk_pd_walks_and_logs() {
+    let dir = tmp("walk_pd");
     let out = dir.join("walk.mcap");
-    let o = icub_sim().args(["run", "-q", "--out"]).arg(&out).arg("--csv").arg(dir.join("csv")).output().unwrap();
+    let o = icub_sim()
+        .args(["run", "walk_pd", "-q", "--out"])
+        .arg(&out)
+        .arg("--csv")
+        .arg(dir.join("csv"))
+        .output()
+        .unwrap();
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{text}\n{}", String::from_utf8_lossy(&o.stderr));
     assert!(text.contains("outcome: completed"), "{text}");

@@ -136,3 +136,22 @@ fn the_human_gait_would_not_stand_on_the_ground() {
         assert!(s.saturated_samples[j] > 0, "joint {j}");
     }
 }
+
+#[test]
+fn a_scaled_human_gait_fits_the_icub() {
+    use icub_sim::gait_search::{Criteria, fastest_feasible_period, try_gait};
+    let c = Criteria::default();
+    // Winter's stride as recorded asks for many times the iCub's torques.
+    let full = try_gait(1.0, 0.987, &c).unwrap();
+    assert!(!full.feasible && full.worst_torque_ratio > 5.0, "{full:?}");
+    // The built-in default's point is feasible, start from rest included.
+    let default = try_gait(0.3, 3.0, &c).unwrap();
+    assert!(default.feasible && default.worst_torque_ratio < 1.0, "{default:?}");
+    // Bisection at a quarter of the amplitude: between 2 and 3 s.
+    let (best, trials) = fastest_feasible_period(0.25, 1.0, 4.0, 0.1, &c).unwrap();
+    let best = best.unwrap();
+    assert!(best.feasible && best.period_s > 1.5 && best.period_s < 3.0, "{best:?}");
+    let faster = trials.iter().filter(|t| t.period_s < best.period_s);
+    assert!(faster.clone().all(|t| !t.feasible), "{trials:?}");
+    println!("amplitude 0.25: fastest feasible stride {:.3} s ({} trials)", best.period_s, trials.len());
+}

@@ -1,7 +1,9 @@
 //! `icub-sim`: run walking scenarios of the sagittal iCub and log them.
 //!
-//! With no arguments it runs the default scenario (`walk_pd`), prints the
-//! summary table and writes `out/walk_pd.mcap` (open it in Foxglove).
+//! With no arguments it runs the default scenario (`human_icub_rc`: the human
+//! gait scaled to the iCub, tracked by the second-order PD with repetitive
+//! control), prints the summary tables and writes `out/human_icub_rc.mcap`
+//! (open it in Foxglove).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -21,7 +23,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run a scenario (a TOML file or a built-in name; default: walk_pd).
+    /// Run a scenario (a TOML file or a built-in name; default: human_icub_rc).
     Run {
         scenario: Option<String>,
         /// MCAP log to write (default: out/<scenario>.mcap).
