@@ -16,12 +16,9 @@
 //! slower stride never needs more torque (the inertial part falls as `1/T²`,
 //! the gravity part does not change).
 
-use crate::gait::human::BoundarySmoothing;
+use crate::gait::human::{BoundarySmoothing, HumanGait};
 use crate::record::NullRecorder;
 use crate::scenario::{ControllerSpec, GaitSpec, Scenario, ScenarioError};
-
-/// Winter's stride's mean joint pose over one period (rad), at amplitude 1: the PD's linearisation pose.
-const MEAN_POSE_RAD: [f64; 6] = [0.2672, -0.3927, 0.1255, 0.0, 0.1255, -0.3927];
 
 /// What a trial must meet.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -61,16 +58,22 @@ pub fn scaled_scenario(amplitude: f64, period_s: f64, strides: usize) -> Result<
     s.name = format!("human_scaled_a{amplitude}_T{period_s}");
     s.sim.duration_s = period_s * strides as f64;
     s.sim.saturate_torques = false;
-    match &mut s.gait {
+    let options = match &mut s.gait {
         GaitSpec::Human(o) => {
             o.amplitude_scale = amplitude;
             o.period_s = Some(period_s);
             o.boundary = BoundarySmoothing::Periodic { window_s: 0.1 };
+            *o
         }
         _ => return Err(not_as_built("a human gait")),
-    }
+    };
+    // The PD's linearisation pose: the scaled stride's mean.
+    let gait = HumanGait::winter(options)
+        .map_err(|source| ScenarioError::HumanGait { scenario: s.name.clone(), source })?;
+    let samples = gait.joint_samples();
+    let mean = samples.iter().fold(icub_dynamics::nalgebra::Vector6::zeros(), |a, q| a + q) / samples.len() as f64;
     match &mut s.controller {
-        ControllerSpec::SecondOrderPd(p) => p.q0_rad = MEAN_POSE_RAD.map(|v| v * amplitude),
+        ControllerSpec::SecondOrderPd(p) => p.q0_rad = mean.into(),
         _ => return Err(not_as_built("a second-order PD")),
     }
     Ok(s)
