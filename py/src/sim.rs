@@ -4,6 +4,7 @@
 use icub_sim::log::{McapRecorder, validity_name};
 use icub_sim::record::{MemoryRecorder, Outcome, Sample};
 use icub_sim::scenario::{BUILTIN, Scenario, ScenarioError};
+use icub_sim::tracking::TrackingReport;
 use numpy::prelude::*;
 use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::{PyOSError, PyTypeError, PyValueError};
@@ -48,7 +49,13 @@ fn six(v: &icub_dynamics::nalgebra::Vector6<f64>) -> [f64; 6] {
 /// - ``summary``: a dict (``outcome``, ``outcome_text``, ``steps``, ``duration_s``,
 ///   ``distance_m``, ``rms_error_rad``, ``max_error_rad``, ``peak_torque_nm`` (6,),
 ///   ``torque_limit_nm`` (6 floats, NaN = none), ``saturated_samples`` (6,),
-///   ``min_balance_margin_m`` (float or None)).
+///   ``min_balance_margin_m`` (float or None));
+/// - ``tracking``: statistics cut at the gait's period (human gait; else the whole
+///   run is one period): ``period_s`` (float or None); per period ``t_start_s`` (k,),
+///   ``rms_error_rad`` (k, 6), ``rms_error_total_rad`` (k,), ``peak_torque_nm`` (k, 6),
+///   ``complete`` (k,) bool; ``mean_abs_torque_nm`` (6,); ``phase_lag_s`` and
+///   ``rms_error_lag_removed_rad`` (6,) over the last complete period, or None;
+/// - ``warnings``: a list of str (e.g. a learning gain outside its bound).
 ///
 /// ``mcap``: also write the run's MCAP log to this path, as the ``icub-sim`` CLI
 /// does (``OSError`` if it cannot be created).
@@ -85,16 +92,17 @@ pub fn simulate<'py>(
         }
         None => None,
     };
-    let (summary, rec) = py
+    let (report, rec) = py
         .detach(|| {
             let mut rec = MemoryRecorder::default();
             match log {
-                Some(log) => sc.run(base.as_deref(), &mut (&mut rec, log)),
-                None => sc.run(base.as_deref(), &mut rec),
+                Some(log) => sc.run_report(base.as_deref(), &mut (&mut rec, log)),
+                None => sc.run_report(base.as_deref(), &mut rec),
             }
-            .map(|s| (s, rec))
+            .map(|r| (r, rec))
         })
         .map_err(|e: ScenarioError| scenario_error(py, &e))?;
+    let summary = &report.summary;
     let s = &rec.samples;
     let out = PyDict::new(py);
     out.set_item("t", col(py, s, |x| x.t_s))?;
@@ -145,7 +153,33 @@ pub fn simulate<'py>(
     sm.set_item("saturated_samples", summary.saturated_samples.to_vec())?;
     sm.set_item("min_balance_margin_m", summary.min_balance_margin_m)?;
     out.set_item("summary", sm)?;
+    out.set_item("tracking", tracking_dict(py, &report.tracking)?)?;
+    out.set_item("warnings", report.warnings.clone())?;
     Ok(out)
+}
+
+/// The tracking statistics of a run as a dict of floats and arrays (see `simulate`).
+fn tracking_dict<'py>(py: Python<'py>, t: &TrackingReport) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let k = t.periods.len();
+    d.set_item("period_s", t.period_s)?;
+    d.set_item("t_start_s", PyArray1::from_vec(py, t.periods.iter().map(|p| p.t_start_s).collect()))?;
+    let per: Vec<f64> = t.periods.iter().flat_map(|p| six(&p.rms_error_rad)).collect();
+    d.set_item("rms_error_rad", PyArray1::from_vec(py, per).reshape([k, 6])?)?;
+    d.set_item(
+        "rms_error_total_rad",
+        PyArray1::from_vec(py, t.periods.iter().map(|p| p.rms_error_total_rad).collect()),
+    )?;
+    let peak: Vec<f64> = t.periods.iter().flat_map(|p| six(&p.peak_torque_nm)).collect();
+    d.set_item("peak_torque_nm", PyArray1::from_vec(py, peak).reshape([k, 6])?)?;
+    d.set_item("complete", PyArray1::from_vec(py, t.periods.iter().map(|p| p.complete).collect()))?;
+    d.set_item("mean_abs_torque_nm", PyArray1::from_vec(py, six(&t.mean_abs_torque_nm).to_vec()))?;
+    d.set_item("phase_lag_s", t.phase_lag_s.map(|v| PyArray1::from_vec(py, six(&v).to_vec())))?;
+    d.set_item(
+        "rms_error_lag_removed_rad",
+        t.rms_error_lag_removed_rad.map(|v| PyArray1::from_vec(py, six(&v).to_vec())),
+    )?;
+    Ok(d)
 }
 
 /// The built-in scenarios as ``(name, description)`` pairs, the default (``walk_pd``) first.

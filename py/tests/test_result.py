@@ -44,7 +44,7 @@ def test_result_object_fields_and_dict_access():
         assert r[key] is getattr(r, key)
         assert key in r and r[key].shape[0] == n
     assert r["q"].shape == (n, 6) and r.step.dtype == np.int64 and r.saturated.dtype == np.bool_
-    assert set(r.keys()) == set(ARRAYS) | {"impacts", "summary", "problem"}
+    assert set(r.keys()) == set(ARRAYS) | {"impacts", "summary", "tracking", "warnings", "problem"}
     assert list(r) == r.keys() and len(r) == len(r.keys())
     np.testing.assert_array_equal(r.error, r.q_ref - r.q)
     assert r.impact_times.shape == (0,) and r.problem is None
@@ -78,6 +78,7 @@ def test_round_trip_simulate_mcap_read_back(tmp_path):
     r = iw.simulate("walk_pd", mcap=path)
     back = iw.read_mcap(path)
     assert back.summary["scenario"] is None and back.problem is None
+    assert back.tracking is None and back.warnings == [] and r.tracking is not None
     assert back.summary["completed"] and len(back.impacts) == 12
     assert_same_run(r, back, same_scenario_name=False)
     # Logging does not change the run.
@@ -125,3 +126,29 @@ def test_read_mcap_errors(tmp_path):
     assert issubclass(iw.LogError, iw.IcubWalkError) and issubclass(iw.LogError, ValueError)
     with pytest.raises(OSError, match="mcap"):
         iw.simulate("fast_static_pd", mcap=tmp_path / "no_such_dir" / "x.mcap")
+
+
+def test_tracking_statistics_per_period():
+    """human_pd_rc: the repetitive loop shrinks the error period by period (report 8.5)."""
+    names = {n for n, _ in iw.scenarios()}
+    if not {"human_pd", "human_pd_rc"} <= names:
+        pytest.skip("the human-gait scenarios are not built in")
+    pd, rc = iw.simulate("human_pd"), iw.simulate("human_pd_rc")
+    for r in (pd, rc):
+        tr = r.tracking
+        k = len(tr["t_start_s"])
+        assert tr["period_s"] > 0 and k >= 5
+        assert tr["rms_error_rad"].shape == (k, 6) and tr["peak_torque_nm"].shape == (k, 6)
+        assert tr["complete"].dtype == np.bool_ and tr["complete"][:-1].all()
+        assert tr["phase_lag_s"].shape == (6,) and tr["rms_error_lag_removed_rad"].shape == (6,)
+        np.testing.assert_allclose(tr["mean_abs_torque_nm"], np.mean(np.abs(r.tau), axis=0), rtol=1e-9)
+        # Per-period RMS from the arrays equals the engine's.
+        per = int(round(tr["period_s"] / 1e-3))
+        e = r.error[:per]
+        np.testing.assert_allclose(tr["rms_error_rad"][0], np.sqrt(np.mean(e**2, axis=0)), rtol=1e-9)
+    last_pd = pd.tracking["rms_error_total_rad"][pd.tracking["complete"]][-1]
+    last_rc = rc.tracking["rms_error_total_rad"][rc.tracking["complete"]][-1]
+    assert last_rc < 0.2 * last_pd, (last_rc, last_pd)
+    # A run without a period: one period, the whole run.
+    st = iw.simulate("fast_static_pd").tracking
+    assert st["period_s"] is None and len(st["t_start_s"]) == 1

@@ -73,7 +73,7 @@ def read_mcap(path: Union[str, os.PathLike[str]]) -> SimResult:
     The arrays hold every complete sample (all five per-sample topics present),
     ``impacts`` every ``/events`` message, and ``summary`` the ``/summary``
     message in the layout of :func:`simulate`'s (``scenario`` is None: logs do
-    not store it). A log whose writer was killed is read up to its last flushed
+    not store it; nor do they store ``tracking``, which is None, or ``warnings``). A log whose writer was killed is read up to its last flushed
     chunk: then ``summary`` is None and ``problem`` says where reading stopped.
 
     Needs the ``mcap`` package (``pip install mcap``). Raises ``OSError`` if the

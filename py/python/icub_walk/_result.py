@@ -66,6 +66,14 @@ class SimResult:
             (NaN = no limit), ``saturated_samples`` (list of 6 ints),
             ``min_balance_margin_m`` (float, or None in pinned runs). ``None`` if
             the log ends before the run's end (see ``problem``).
+        tracking: statistics cut at the gait's period (the human gait's stride;
+            otherwise the whole run is one period), or None when read from a log:
+            ``period_s`` (float or None); per period ``t_start_s`` (k,),
+            ``rms_error_rad`` (k, 6), ``rms_error_total_rad`` (k,),
+            ``peak_torque_nm`` (k, 6), ``complete`` (k,) bool; ``mean_abs_torque_nm``
+            (6,); ``phase_lag_s`` (6,), the delay of ``q`` behind ``q_ref`` over the
+            last complete period, and ``rms_error_lag_removed_rad`` (6,), or None.
+        warnings: things the run reported (e.g. a learning gain outside its bound).
         problem: why reading a log stopped early (a truncated or corrupt file);
             None for a complete run.
 
@@ -88,6 +96,8 @@ class SimResult:
     stance_ankle_x: NDArray[np.float64]
     impacts: list[dict[str, Any]] = field(default_factory=list)
     summary: Optional[dict[str, Any]] = None
+    tracking: Optional[dict[str, Any]] = None
+    warnings: list[str] = field(default_factory=list)
     problem: Optional[str] = None
 
     @classmethod

@@ -16,7 +16,8 @@ figure  scenario              content
 16      human_pd              their amplitude spectrum (FFT over the run) against wn
 17, 18  human_pd              second-order PD: tracking error and torques
 19      human_pd              actual gait shifted by its lag against the reference
-20, 21  human_pd_rc           PD + repetitive control: tracking error and torques
+20, 21  human_pd_rc           PD + repetitive control: tracking error and torques; 20b the
+                              RMS error per stride against human_pd's
 22      human_pd_smoothed     original against modified (smoothed) ankle reference
 23      human_pd_smoothed     torques with the smoothed reference (against human_pd's)
 walk    walk_pd               stick-figure animation of the multi-step walk (GIF)
@@ -292,22 +293,49 @@ def fig19(runs: Runs, out: Path) -> list[Path]:
     r = runs("human_pd")
     dt = float(np.median(np.diff(r.t)))
     half = r.n // 2  # the second half: past the start-up transient
+    lags = (r.tracking or {}).get("phase_lag_s")  # the engine's, over the last complete stride
     fig, axes = _grid(_title("Figure 19: actual gait shifted back by its lag against the reference (human_pd)", r),
                       HUMAN_JOINTS, ncols=1)
     for ax, j in zip(axes, HUMAN_JOINTS):
-        d = _lag_samples(r.q_ref[half:, j], r.q[half:, j], int(0.2 / dt))
+        if lags is not None:
+            d = int(round(float(lags[j]) / dt))
+        else:
+            d = _lag_samples(r.q_ref[half:, j], r.q[half:, j], int(0.2 / dt))
         ax.plot(r.t, r.q_ref[:, j], "r:", lw=1.6, label="reference")
         ax.plot(r.t, r.q[:, j], "b-", lw=0.8, alpha=0.5, label="actual")
-        shift = f"actual shifted back by {d * dt * 1e3:.0f} ms" if d else "actual (best shift: 0 ms)"
-        ax.plot(r.t[: r.n - d], r.q[d:, j], "k-", lw=1.0, label=shift)
+        shift = f"actual shifted back by {d * dt * 1e3:.0f} ms (its lag)" if d else "actual (lag 0 ms)"
+        if d >= 0:
+            ax.plot(r.t[: r.n - d], r.q[d:, j], "k-", lw=1.0, label=shift)
+        else:
+            ax.plot(r.t[-d:], r.q[: r.n + d, j], "k-", lw=1.0, label=shift)
+        removed = (r.tracking or {}).get("rms_error_lag_removed_rad")
+        if removed is not None and r.summary is not None:
+            ax.set_title(f"{JOINT_LABELS[j]}: RMS error {r.summary['rms_error_rad'][j]:.3f} rad, "
+                         f"with the lag removed {removed[j]:.3f} rad (last stride)", fontsize=10)
         ax.set_ylabel("angle (rad)")
         ax.legend(loc="upper right", fontsize=8)
     return [_save(fig, out / "fig19_human_pd_phase_shift.png")]
 
 
 def fig20(runs: Runs, out: Path) -> list[Path]:
-    return [_errors(runs("human_pd_rc"), "Figure 20: tracking error, human gait, second-order PD + repetitive control",
-                    out / "fig20_human_pd_rc_error.png")]
+    rc = runs("human_pd_rc")
+    paths = [_errors(rc, "Figure 20: tracking error, human gait, second-order PD + repetitive control",
+                     out / "fig20_human_pd_rc_error.png")]
+    pd = runs("human_pd")
+    if rc.tracking and pd.tracking and rc.tracking.get("period_s"):
+        plt = _plt()
+        fig, ax = plt.subplots(figsize=(8, 4))
+        for tr, style, label in ((pd.tracking, "rs-", "PD (human_pd)"),
+                                 (rc.tracking, "bo-", "PD + repetitive control (human_pd_rc)")):
+            k = np.arange(1, len(tr["t_start_s"]) + 1)
+            ax.semilogy(k, tr["rms_error_total_rad"], style, label=label)
+        ax.set_xlabel("stride (period of the reference)")
+        ax.set_ylabel("RMS error over the stride, all joints (rad)")
+        ax.set_title(_title("Figure 20 (per stride): RMS tracking error, PD against PD + RC", rc, pd), fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(loc="best", fontsize=8)
+        paths.append(_save(fig, out / "fig20b_human_rc_rms_per_stride.png"))
+    return paths
 
 
 def fig21(runs: Runs, out: Path) -> list[Path]:
@@ -437,7 +465,7 @@ FIGURES: dict[str, tuple[Callable[..., list[Path]], tuple[str, ...]]] = {
     "17": (fig17, ("human_pd",)),
     "18": (fig18, ("human_pd",)),
     "19": (fig19, ("human_pd",)),
-    "20": (fig20, ("human_pd_rc",)),
+    "20": (fig20, ("human_pd_rc", "human_pd")),
     "21": (fig21, ("human_pd_rc",)),
     "22": (fig22, ("human_pd", "human_pd_smoothed")),
     "23": (fig23, ("human_pd_smoothed", "human_pd")),
