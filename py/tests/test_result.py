@@ -152,3 +152,22 @@ def test_tracking_statistics_per_period():
     # A run without a period: one period, the whole run.
     st = iw.simulate("fast_static_pd").tracking
     assert st["period_s"] is None and len(st["t_start_s"]) == 1
+
+
+def test_controllers_and_gaits_composed_from_dicts():
+    """Any gait with any controller, from a dict: Figure 9 structures, LQR, PD + RC."""
+    base = {"name": "composed", "sim": {"duration_s": 0.6, "ground": False, "saturate_torques": False},
+            "gait": {"kind": "static", "timing": "fast"}}
+    controllers = [{"kind": "second_order_pd", "structure": s, "wn_rad_s": 50.0, "zeta": 0.9} for s in "abc"]
+    controllers += [{"kind": "lqr"}, {"kind": "computed_torque", "wn_rad_s": 30.0, "zeta": 1.0}]
+    if "human_pd_rc" in {n for n, _ in iw.scenarios()}:
+        rc = iw.scenario("human_pd_rc")["controller"]
+        rc["repetitive"]["period_s"] = 0.3  # the static gait has no period of its own: give one
+        controllers.append(rc)
+    for ctl in controllers:
+        r = iw.simulate({**base, "controller": ctl})
+        assert r.summary["completed"] and r.n == 600, ctl
+        assert np.max(np.abs(r.error)) < 0.2, ctl
+    with pytest.raises(iw.ScenarioError, match="structur"):
+        iw.simulate({**base, "controller": {"kind": "second_order_pd", "structur": "a", "wn_rad_s": 50.0,
+                                            "zeta": 0.9}})
