@@ -125,6 +125,18 @@ pub struct RunReport {
     pub warnings: Vec<String>,
 }
 
+/// A scenario's plant model, reference, controller and initial state ([`Scenario::build`]).
+pub struct Built {
+    pub model: Model,
+    pub reference: Box<dyn Reference>,
+    pub controller: Box<dyn Controller>,
+    /// Initial joint angles (rad) and rates (rad/s).
+    pub q0: Vector6<f64>,
+    pub qd0: Vector6<f64>,
+    pub repetitive: Option<RcInfo>,
+    pub warnings: Vec<String>,
+}
+
 /// The stage-2 design of a run ([`RepetitivePd`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RcInfo {
@@ -226,9 +238,19 @@ impl Scenario {
 
     /// [`Scenario::run`] with the tracking statistics, the repetitive design and warnings.
     pub fn run_report(&self, base_dir: Option<&Path>, recorder: &mut dyn Recorder) -> Result<RunReport, ScenarioError> {
+        let Built { model, mut reference, mut controller, q0, qd0, repetitive, warnings } = self.build(base_dir)?;
+        let mut stats = TrackingStats::new(reference.period_s(), self.sim.dt_control_s);
+        let summary =
+            simulate(&model, &self.sim, reference.as_mut(), controller.as_mut(), q0, qd0, &mut (&mut stats, recorder))?;
+        Ok(RunReport { summary, tracking: stats.report(), repetitive, warnings })
+    }
+
+    /// The pieces [`Scenario::run`] simulates, built and validated: for
+    /// callers that drive the loop themselves (benchmarks, latency harness).
+    pub fn build(&self, base_dir: Option<&Path>) -> Result<Built, ScenarioError> {
         let model = self.model(base_dir)?;
         let gait_err = |source| ScenarioError::Gait { scenario: self.name.clone(), source };
-        let (mut reference, start, start_qd): (Box<dyn Reference>, Vector6<f64>, Vector6<f64>) = match &self.gait {
+        let (reference, start, start_qd): (Box<dyn Reference>, Vector6<f64>, Vector6<f64>) = match &self.gait {
             GaitSpec::Step(p) => {
                 let g = StepGait::new(&model, *p).map_err(gait_err)?;
                 let q0 = g.initial_pose().map_err(gait_err)?;
@@ -252,7 +274,7 @@ impl Scenario {
         let mut repetitive = None;
         let mut warnings = Vec::new();
         let pd2_err = |source| ScenarioError::Pd2Design { scenario: self.name.clone(), source };
-        let mut controller: Box<dyn Controller> = match &self.controller {
+        let controller: Box<dyn Controller> = match &self.controller {
             ControllerSpec::ComputedTorque { wn_rad_s, zeta } => {
                 self.positive("controller.wn_rad_s", *wn_rad_s)?;
                 self.positive("controller.zeta", *zeta)?;
@@ -294,10 +316,7 @@ impl Scenario {
         };
         let q0 = self.initial.q0.map_or(start, Vector6::from);
         let qd0 = self.initial.qd0.map_or(start_qd, Vector6::from);
-        let mut stats = TrackingStats::new(reference.period_s(), self.sim.dt_control_s);
-        let summary =
-            simulate(&model, &self.sim, reference.as_mut(), controller.as_mut(), q0, qd0, &mut (&mut stats, recorder))?;
-        Ok(RunReport { summary, tracking: stats.report(), repetitive, warnings })
+        Ok(Built { model, reference, controller, q0, qd0, repetitive, warnings })
     }
 
     fn positive(&self, field: &'static str, v: f64) -> Result<(), ScenarioError> {
