@@ -25,6 +25,7 @@ use nalgebra::{Matrix2, Matrix2x6, SMatrix, SVector, Vector2, Vector6};
 
 use crate::error::{DynamicsError, Result};
 use crate::model::Model;
+use crate::planar_tree::Trig;
 
 /// Unpinned coordinates `q_e = (q, p_x, p_z)`.
 pub type Vector8 = SVector<f64, 8>;
@@ -145,9 +146,20 @@ impl Model {
     /// (N, `(x, z)`): the rate of the robot's linear momentum minus its weight,
     /// `R = d/dt(Σ m_k ċ_k) + m g e_z`, with `q̈` the joint accelerations.
     pub fn ground_reaction(&self, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> Vector2<f64> {
+        let tr = self.tree().trig(q);
+        let (_, js) = self.tree().mass_moment(&tr);
+        self.ground_reaction_trig(&tr, &js, qd, qdd)
+    }
+
+    /// [`Model::ground_reaction`] from the trigonometry of `q` and the mass-moment Jacobian there.
+    pub(crate) fn ground_reaction_trig(
+        &self,
+        tr: &Trig<6>,
+        js: &SMatrix<f64, 2, 6>,
+        qd: &Vector6<f64>,
+        qdd: &Vector6<f64>,
+    ) -> Vector2<f64> {
         let tree = self.tree();
-        let tr = tree.trig(q);
-        let (_, js) = tree.mass_moment(&tr);
         let ad = tree.abs_rates(qd);
         // d/dt (J_S q̇) = J_S q̈ + Σ_j ȧ_j² (−G_j e(a_j) − m_j d_j e_perp(a_j)).
         let mut centripetal = Vector2::zeros();

@@ -194,16 +194,42 @@ impl Model {
         check_finite("q", q)?;
         check_finite("qd", qd)?;
         check_finite("tau", tau)?;
+        self.forward_dynamics_trig(&self.tree.trig(q), qd, tau)
+    }
+
+    /// [`Model::forward_dynamics`] from the trigonometry of `q` (inputs already checked finite).
+    #[inline(always)]
+    fn forward_dynamics_trig(&self, tr: &Trig<NJ>, qd: &Vector6<f64>, tau: &Vector6<f64>) -> Result<Vector6<f64>> {
         // Solved in absolute link angles, where M_a and S ȧ² share their trigonometry:
         // (M_a + T⁻ᵀ A T⁻¹) ä = T⁻ᵀ (τ − F) − S ȧ² − g_a, then q̈ = T⁻¹ ä.
-        let tr = self.tree.trig(q);
         let ad = self.tree.abs_rates(qd);
-        let (m_abs, h_abs) = self.tree.mass_matrix_and_bias_abs(&tr, &ad);
-        let rhs = self.tree.map_inverse_transpose(&(tau - self.friction(qd))) - h_abs - self.tree.gravity_abs(&tr);
+        let (m_abs, h_abs) = self.tree.mass_matrix_and_bias_abs(tr, &ad);
+        let rhs = self.tree.map_inverse_transpose(&(tau - self.friction(qd))) - h_abs - self.tree.gravity_abs(tr);
         match crate::ldlt::solve_spd(&(m_abs + self.armature_abs), &rhs) {
             Some(acc_abs) => Ok(self.tree.map_inverse(&acc_abs)),
             None => Err(DynamicsError::MassMatrixNotSpd { input: "q" }),
         }
+    }
+
+    /// What the simulator needs at a sampling instant, from one evaluation of
+    /// the trigonometry: `q̈` ([`Model::forward_dynamics`]), the ground
+    /// reaction at that `q̈` ([`Model::ground_reaction`]) and the
+    /// [`Posture`]. Each equals its separate function exactly.
+    pub fn sample_terms(
+        &self,
+        q: &Vector6<f64>,
+        qd: &Vector6<f64>,
+        tau: &Vector6<f64>,
+    ) -> Result<(Vector6<f64>, Vector2<f64>, Posture)> {
+        check_finite("q", q)?;
+        check_finite("qd", qd)?;
+        check_finite("tau", tau)?;
+        let tr = self.tree.trig(q);
+        let qdd = self.forward_dynamics_trig(&tr, qd, tau)?;
+        let (moment, js) = self.tree.mass_moment(&tr);
+        let grf = self.ground_reaction_trig(&tr, &js, qd, &qdd);
+        let posture = Posture { joints: self.joints_from_trig(&tr), com_m: moment / self.total_mass_kg };
+        Ok((qdd, grf, posture))
     }
 
     /// Inverse dynamics `τ = M q̈ + B q̇ + F + g` (N m).

@@ -203,17 +203,13 @@ pub fn simulate(
             outcome = Some(Outcome::Diverged);
             break;
         }
-        let Ok(qdd) = model.forward_dynamics(&x.q, &x.qd, &tau) else {
+        // q̈ (also RK4's first stage), the ground reaction and the posture share one trigonometry.
+        let Ok((qdd, grf, posture)) = model.sample_terms(&x.q, &x.qd, &tau) else {
             outcome = Some(Outcome::Diverged);
             break;
         };
-        let (grf, cop) = if options.ground {
-            let grf = model.ground_reaction(&x.q, &x.qd, &qdd);
-            (grf, model.centre_of_pressure(tau[0], &grf))
-        } else {
-            (Vector2::zeros(), None)
-        };
-        let posture = model.posture(&x.q);
+        let (grf, cop) =
+            if options.ground { (grf, model.centre_of_pressure(tau[0], &grf)) } else { (Vector2::zeros(), None) };
         let com = posture.com_m;
         let sample = Sample {
             t_s: t,
