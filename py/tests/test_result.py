@@ -171,3 +171,26 @@ def test_controllers_and_gaits_composed_from_dicts():
     with pytest.raises(iw.ScenarioError, match="structur"):
         iw.simulate({**base, "controller": {"kind": "second_order_pd", "structur": "a", "wn_rad_s": 50.0,
                                             "zeta": 0.9}})
+
+
+def test_simulate_releases_the_gil():
+    """While a long run is inside the engine, other Python threads keep running."""
+    import threading
+    import time
+
+    sc = iw.scenario("walk_pd")
+    sc["sim"]["duration_s"] = 12.0
+    start = time.perf_counter()
+    iw.simulate(sc)
+    serial_s = time.perf_counter() - start
+    done = threading.Event()
+    worker = threading.Thread(target=lambda: (iw.simulate(sc), done.set()))
+    stamps = []
+    worker.start()
+    while not done.is_set():
+        stamps.append(time.perf_counter())
+        time.sleep(0.001)
+    worker.join()
+    gaps = np.diff(stamps)
+    assert len(stamps) > 10, f"the main thread hardly ran during a {serial_s:.2f} s simulation"
+    assert gaps.max() < 0.5 * serial_s, (gaps.max(), serial_s)
