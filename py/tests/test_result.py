@@ -58,7 +58,7 @@ def test_result_object_fields_and_dict_access():
 
 def test_scenarios_and_scenario_dicts():
     names = [n for n, _ in iw.scenarios()]
-    assert names[0] == "walk_pd" and {"static_step_lqr", "fast_static_pd", "static_walk_lqr"} <= set(names)
+    assert {"walk_pd", "static_step_lqr", "fast_static_pd", "static_walk_lqr"} <= set(names)
     assert all(isinstance(d, str) and d for _, d in iw.scenarios())
     sc = iw.scenario("walk_pd")
     assert sc["name"] == "walk_pd" and sc["gait"]["kind"] == "step" and sc["sim"]["duration_s"] == 10.0

@@ -89,7 +89,7 @@ def simulate(
     """
 
 def scenarios() -> list[tuple[str, str]]:
-    """The built-in scenarios as (name, description), the default first."""
+    """The built-in scenarios as (name, description), in the order ``icub-sim scenarios`` lists them."""
 
 def scenario(name: Union[str, os.PathLike[str]]) -> dict[str, Any]:
     """A built-in scenario or a TOML file as a dict in ``simulate``'s layout, defaults filled in."""
