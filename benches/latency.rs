@@ -16,20 +16,15 @@
 //! its own cost, two back-to-back reads, is measured and printed, and is
 //! included in every figure (not subtracted).
 //!
-//! Without arguments it runs [`CASES`]: one real scenario per controller. A
-//! new controller is one more line there (plus one arm in [`controller_for`]
-//! if it is a new `ControllerSpec` kind).
+//! Without arguments it runs [`CASES`]: one real scenario per controller,
+//! built by `Scenario::build` exactly as the CLI builds it. A new controller
+//! is one more line there.
 
 use std::time::Instant;
 
-use icub_dynamics::{Model, nalgebra::Vector6};
-use icub_sim::controller::Feedforward;
-use icub_sim::gait::{StaticGait, StepGait};
-use icub_sim::lqr::LqrController;
-use icub_sim::pd2::SecondOrderPd;
-use icub_sim::reference::HoldPose;
-use icub_sim::scenario::{ControllerSpec, GaitSpec, Scenario};
-use icub_sim::{Controller, JointPd, Measurement, NullRecorder, RefSample, Reference, simulate};
+use icub_dynamics::nalgebra::Vector6;
+use icub_sim::scenario::{Built, Scenario};
+use icub_sim::{Controller, Measurement, NullRecorder, RefSample, simulate};
 
 /// (controller label, scenario: a built-in name or a TOML path).
 pub const CASES: &[(&str, &str)] = &[
@@ -37,45 +32,6 @@ pub const CASES: &[(&str, &str)] = &[
     ("second_order_pd (report 8.2)", "fast_static_pd"),
     ("computed_torque (joint PD + ID)", "walk_pd"),
 ];
-
-/// The scenario's controller, built as `Scenario::run` builds it.
-fn controller_for(s: &Scenario, model: &Model) -> Box<dyn Controller> {
-    let dt = s.sim.dt_control_s;
-    #[allow(unreachable_patterns)]
-    match &s.controller {
-        ControllerSpec::ComputedTorque { wn_rad_s, zeta } => {
-            Box::new(JointPd::computed_torque(model.clone(), *wn_rad_s, *zeta))
-        }
-        ControllerSpec::PdGravity { kp, kd } => {
-            Box::new(JointPd::new(model.clone(), Vector6::from(*kp), Vector6::from(*kd), Feedforward::Gravity))
-        }
-        ControllerSpec::Lqr(p) => Box::new(LqrController::design(model, p, dt).expect("LQR design")),
-        ControllerSpec::SecondOrderPd(p) => Box::new(SecondOrderPd::design(model, p, dt).expect("PD design")),
-        other => panic!("latency: no builder for controller {other:?}; add one to controller_for"),
-    }
-}
-
-/// The scenario's reference and initial state, built as `Scenario::run` builds them.
-fn reference_for(s: &Scenario, model: &Model) -> (Box<dyn Reference>, Vector6<f64>, Vector6<f64>) {
-    #[allow(unreachable_patterns)]
-    let (r, start): (Box<dyn Reference>, Vector6<f64>) = match &s.gait {
-        GaitSpec::Step(p) => {
-            let g = StepGait::new(model, *p).expect("step gait");
-            let q0 = g.initial_pose().expect("step gait initial pose");
-            (Box::new(g), q0)
-        }
-        GaitSpec::Static(p) => {
-            let g = StaticGait::new(model, *p).expect("static gait");
-            let q0 = g.initial_pose();
-            (Box::new(g), q0)
-        }
-        GaitSpec::Hold { q_rad } => (Box::new(HoldPose(Vector6::from(*q_rad))), Vector6::from(*q_rad)),
-        other => panic!("latency: no builder for gait {other:?}; add one to reference_for"),
-    };
-    let q0 = s.initial.q0.map_or(start, Vector6::from);
-    let qd0 = s.initial.qd0.map_or(Vector6::zeros(), Vector6::from);
-    (r, q0, qd0)
-}
 
 /// Wraps a controller and records the duration of every control step (ns).
 struct Timed<'a> {
@@ -176,9 +132,9 @@ fn main() {
         let mut runs = 0usize;
         let wall = Instant::now();
         while ns.len() < steps {
-            let (mut reference, q0, qd0) = reference_for(&scenario, &model);
-            let mut timed =
-                Timed { inner: controller_for(&scenario, &model), pending: None, impact_ns: 0, out: &mut ns };
+            let Built { mut reference, controller, q0, qd0, .. } =
+                scenario.build(base).unwrap_or_else(|e| panic!("{e}"));
+            let mut timed = Timed { inner: controller, pending: None, impact_ns: 0, out: &mut ns };
             let summary = simulate(&model, &scenario.sim, reference.as_mut(), &mut timed, q0, qd0, &mut NullRecorder)
                 .unwrap_or_else(|e| panic!("{e}"));
             timed.flush();
