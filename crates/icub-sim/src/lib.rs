@@ -14,6 +14,7 @@ pub mod integrator;
 pub mod log;
 pub mod lqr;
 pub mod pd2;
+pub mod perturb;
 pub mod rc;
 pub mod record;
 pub mod reference;
@@ -21,6 +22,7 @@ pub mod scenario;
 pub mod signal;
 pub mod sim;
 pub mod summary;
+pub mod sweep;
 pub mod tracking;
 
 pub use controller::{Controller, JointPd, Measurement};

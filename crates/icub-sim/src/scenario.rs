@@ -11,6 +11,7 @@ use crate::controller::{Controller, Feedforward, JointPd};
 use crate::gait::{HumanGait, HumanGaitOptions, StaticGait, StaticGaitParams, StepGait, StepParams};
 use crate::lqr::{LqrController, LqrParams};
 use crate::pd2::{Pd2Params, SecondOrderPd};
+use crate::perturb::{Perturbation, Perturbed};
 use crate::rc::RepetitivePd;
 use crate::record::{Recorder, Summary};
 use crate::reference::{HoldPose, Reference};
@@ -50,6 +51,9 @@ pub struct Scenario {
     pub controller: ControllerSpec,
     #[serde(default)]
     pub initial: InitialSpec,
+    /// Model mismatch, disturbances, sensor noise, initial offsets ([`crate::perturb`]).
+    #[serde(default)]
+    pub perturbation: Perturbation,
 }
 
 /// Which parameters the plant uses.
@@ -127,7 +131,13 @@ pub struct RunReport {
 
 /// A scenario's plant model, reference, controller and initial state ([`Scenario::build`]).
 pub struct Built {
+    /// The nominal model the controller is designed on.
     pub model: Model,
+    /// The simulated robot: the nominal model, or its perturbed masses and inertias.
+    pub plant: Model,
+    /// The simulation options the run uses (the scenario's; clipping moves into
+    /// [`Perturbed`] when a torque disturbance acts).
+    pub sim: SimOptions,
     pub reference: Box<dyn Reference>,
     pub controller: Box<dyn Controller>,
     /// Initial joint angles (rad) and rates (rad/s).
@@ -162,6 +172,8 @@ pub enum ScenarioError {
     Pd2Design { scenario: String, source: crate::pd2::Pd2DesignError },
     #[error("scenario `{scenario}`: gait: {source}")]
     Gait { scenario: String, source: crate::reference::GaitError },
+    #[error("scenario `{scenario}`: {source}")]
+    Perturbation { scenario: String, source: crate::perturb::PerturbationError },
     #[error("scenario `{scenario}`: gait: {source}")]
     HumanGait { scenario: String, source: crate::gait::HumanGaitError },
     #[error("scenario `{scenario}`: `{field}` = {value} is invalid ({expected})")]
@@ -238,10 +250,11 @@ impl Scenario {
 
     /// [`Scenario::run`] with the tracking statistics, the repetitive design and warnings.
     pub fn run_report(&self, base_dir: Option<&Path>, recorder: &mut dyn Recorder) -> Result<RunReport, ScenarioError> {
-        let Built { model, mut reference, mut controller, q0, qd0, repetitive, warnings } = self.build(base_dir)?;
-        let mut stats = TrackingStats::new(reference.period_s(), self.sim.dt_control_s);
+        let Built { plant, sim, mut reference, mut controller, q0, qd0, repetitive, warnings, .. } =
+            self.build(base_dir)?;
+        let mut stats = TrackingStats::new(reference.period_s(), sim.dt_control_s);
         let summary =
-            simulate(&model, &self.sim, reference.as_mut(), controller.as_mut(), q0, qd0, &mut (&mut stats, recorder))?;
+            simulate(&plant, &sim, reference.as_mut(), controller.as_mut(), q0, qd0, &mut (&mut stats, recorder))?;
         Ok(RunReport { summary, tracking: stats.report(), repetitive, warnings })
     }
 
@@ -316,7 +329,24 @@ impl Scenario {
         };
         let q0 = self.initial.q0.map_or(start, Vector6::from);
         let qd0 = self.initial.qd0.map_or(start_qd, Vector6::from);
-        Ok(Built { model, reference, controller, q0, qd0, repetitive, warnings })
+        let p = &self.perturbation;
+        p.validate().map_err(|source| ScenarioError::Perturbation { scenario: self.name.clone(), source })?;
+        let (q0, qd0) = p.initial_state(q0, qd0);
+        let plant = if *p == (Perturbation { seed: p.seed, ..Perturbation::default() }) {
+            model.clone()
+        } else {
+            Model::new(p.plant_params(model.params()))
+                .map_err(|source| ScenarioError::Params { scenario: self.name.clone(), source })?
+        };
+        let mut sim = self.sim;
+        let controller: Box<dyn Controller> = if p.acts_on_the_loop() {
+            // The wrapper clips the command and then adds the disturbance (crate::perturb).
+            let clip = std::mem::replace(&mut sim.saturate_torques, false);
+            Box::new(Perturbed::new(controller, *p, &plant, clip))
+        } else {
+            controller
+        };
+        Ok(Built { model, plant, sim, reference, controller, q0, qd0, repetitive, warnings })
     }
 
     fn positive(&self, field: &'static str, v: f64) -> Result<(), ScenarioError> {

@@ -39,6 +39,24 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// Run a sweep or Monte Carlo study (a sweep TOML file) in parallel; one CSV row per sample.
+    Sweep {
+        spec: PathBuf,
+        /// Results table (CSV).
+        #[arg(long, default_value = "out/sweep.csv")]
+        out: PathBuf,
+        /// Run only these samples (comma-separated indices), e.g. to replay one.
+        #[arg(long, value_delimiter = ',')]
+        only: Option<Vec<usize>>,
+        /// Print sample N's scenario as TOML (to run or log it alone) and exit.
+        #[arg(long)]
+        dump: Option<usize>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        #[arg(long, short)]
+        quiet: bool,
+    },
     /// List the built-in scenarios.
     Scenarios,
     /// Print the model summary: masses, lengths, COM height, linear COG row (report eq. 240).
@@ -70,6 +88,9 @@ fn main() -> ExitCode {
         None => run(DEFAULT_SCENARIO, None, None, false, false),
         Some(Command::Run { scenario, out, csv, no_log, quiet }) => {
             run(scenario.as_deref().unwrap_or(DEFAULT_SCENARIO), out, csv, no_log, quiet)
+        }
+        Some(Command::Sweep { spec, out, only, dump, threads, quiet }) => {
+            sweep(&spec, &out, only, dump, threads, quiet)
         }
         Some(Command::Scenarios) => {
             for (name, _) in BUILTIN {
@@ -131,5 +152,64 @@ fn run(name: &str, out: Option<PathBuf>, csv: Option<PathBuf>, no_log: bool, qui
     if let Some(d) = csv {
         println!("csv: {}", d.display());
     }
+    Ok(())
+}
+
+fn sweep(
+    spec_path: &std::path::Path,
+    out: &std::path::Path,
+    only: Option<Vec<usize>>,
+    dump: Option<usize>,
+    threads: Option<usize>,
+    quiet: bool,
+) -> Result<(), String> {
+    use icub_sim::sweep::{SweepSpec, run_sweep, write_csv};
+    let (spec, dir) = SweepSpec::load(spec_path).map_err(|e| e.to_string())?;
+    let n = spec.validate().map_err(|e| e.to_string())?;
+    if let Some(i) = dump {
+        if i >= n {
+            return Err(format!("sweep `{}`: sample {i} is past the {n} samples", spec.name));
+        }
+        let (base, _) = spec.base_scenario(Some(&dir)).map_err(|e| e.to_string())?;
+        let (_, s) = spec.sample_scenario(&base, i).map_err(|e| e.to_string())?;
+        print!("{}", toml::to_string(&s).map_err(|e| format!("cannot write the scenario as TOML: {e}"))?);
+        return Ok(());
+    }
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| format!("cannot create `{}`: {e}", dir.display()))?;
+    }
+    // Open the output before the work, so a bad path fails at once.
+    let mut file = std::io::BufWriter::new(
+        std::fs::File::create(out).map_err(|e| format!("cannot write `{}`: {e}", out.display()))?,
+    );
+    let count = only.as_ref().map_or(n, |v| v.len());
+    let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new(count as u64) };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} samples ({elapsed}, eta {eta})").expect("valid template"),
+    );
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(|e| format!("cannot start the worker threads: {e}"))?;
+    let started = std::time::Instant::now();
+    let rows =
+        pool.install(|| run_sweep(&spec, Some(&dir), only.as_deref(), &|| bar.inc(1))).map_err(|e| e.to_string())?;
+    bar.finish_and_clear();
+    let wall = started.elapsed().as_secs_f64();
+    write_csv(&spec, &rows, &mut file).map_err(|e| format!("cannot write `{}`: {e}", out.display()))?;
+    std::io::Write::flush(&mut file).map_err(|e| format!("cannot write `{}`: {e}", out.display()))?;
+    let ok = rows.iter().filter(|r| r.succeeded()).count();
+    let mut outcomes = std::collections::BTreeMap::<&str, usize>::new();
+    for r in &rows {
+        *outcomes.entry(r.outcome.as_str()).or_default() += 1;
+    }
+    println!("sweep: {} ({} samples, {} threads)", spec.name, rows.len(), pool.current_num_threads());
+    println!(
+        "completed: {ok} of {} ({:.1} %); outcomes: {outcomes:?}",
+        rows.len(),
+        100.0 * ok as f64 / rows.len().max(1) as f64
+    );
+    println!("wall: {wall:.2} s ({:.1} simulations/s)", rows.len() as f64 / wall.max(1e-9));
+    println!("results: {}", out.display());
     Ok(())
 }

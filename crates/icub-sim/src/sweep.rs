@@ -1,0 +1,458 @@
+//! Parameter sweeps and Monte Carlo studies: a base scenario, a grid of named
+//! fields and fields drawn at random, run in parallel (rayon), one row of
+//! metrics per sample.
+//!
+//! ```toml
+//! name = "lqr_mismatch"
+//! base = "static_walk_lqr"        # a built-in scenario or a path (from the sweep file's folder)
+//! seed = 1
+//! samples = 100                   # random draws per grid point
+//!
+//! [grid]                          # every combination (keys in sorted order, the last fastest)
+//! "sim.substeps" = [1, 2]
+//!
+//! [random]                        # drawn per sample from its own seed
+//! "perturbation.mass_scale" = { kind = "uniform", low = 0.8, high = 1.2 }
+//! "perturbation.torque_noise_std_nm" = { kind = "normal", mean = 0.5, std = 0.1 }
+//! "controller.structure" = { kind = "choice", values = ["a", "c"] }
+//! ```
+//!
+//! A field path is the scenario's key path (`controller.repetitive.beta`,
+//! `perturbation.torque_bias_nm.2` for an array entry); a path the scenario
+//! does not have is an error naming it. Sample `i` has the seed
+//! `splitmix64(seed + i)`: its random fields are drawn from it (in sorted key
+//! order) and it is also the run's `perturbation.seed` unless the sweep sets
+//! that field, so [`SweepSpec::sample_scenario`] rebuilds any sample exactly,
+//! alone, from the spec and `i`. Results do not depend on the number of
+//! threads or the order the samples run in.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use crate::record::NullRecorder;
+use crate::scenario::{RunReport, Scenario, ScenarioError};
+
+/// How a random field is drawn.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Distribution {
+    Uniform { low: f64, high: f64 },
+    Normal { mean: f64, std: f64 },
+    Choice { values: Vec<Value> },
+}
+
+/// A sweep file (TOML) or dict (JSON).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// The base scenario: a built-in name or a path.
+    pub base: String,
+    #[serde(default)]
+    pub seed: u64,
+    /// Random draws per grid point (default 1).
+    #[serde(default = "one")]
+    pub samples: usize,
+    #[serde(default)]
+    pub grid: BTreeMap<String, Vec<Value>>,
+    #[serde(default)]
+    pub random: BTreeMap<String, Distribution>,
+}
+
+fn one() -> usize {
+    1
+}
+
+/// Largest number of samples one sweep may ask for (a bound on memory and time).
+pub const MAX_SAMPLES: usize = 10_000_000;
+
+/// Why a sweep cannot run.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    #[error("sweep {source_name}: {message}")]
+    Parse { source_name: String, message: String },
+    #[error("sweep `{sweep}`: {message}")]
+    Invalid { sweep: String, message: String },
+    #[error("sweep `{sweep}`, base scenario: {source}")]
+    Base { sweep: String, source: ScenarioError },
+    #[error("cannot read sweep `{path}`: {message}")]
+    Io { path: String, message: String },
+}
+
+/// One sample's identity: its index, seed and the values given to the varied fields.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SampleSpec {
+    pub index: usize,
+    pub seed: u64,
+    pub values: Vec<(String, Value)>,
+}
+
+/// One sample's result (SI units, rad).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SampleResult {
+    pub sample: SampleSpec,
+    /// `completed`, `fell`, ... ([`crate::record::Outcome::name`]), or `error` when the scenario could not run.
+    pub outcome: String,
+    /// The outcome in words, or the error.
+    pub message: String,
+    pub steps: usize,
+    pub duration_s: f64,
+    pub distance_m: f64,
+    /// RMS tracking error over all samples and joints.
+    pub rms_error_rad: f64,
+    pub rms_error_per_joint_rad: [f64; 6],
+    pub max_error_rad: f64,
+    /// Largest peak command / limit over the joints with a limit.
+    pub peak_torque_ratio: f64,
+    pub saturated_samples: usize,
+    pub min_balance_margin_m: Option<f64>,
+    /// RMS error of the last complete period of a periodic reference.
+    pub last_period_rms_rad: Option<f64>,
+}
+
+impl SampleResult {
+    pub fn succeeded(&self) -> bool {
+        self.outcome == "completed"
+    }
+}
+
+/// `splitmix64`: well-spread seeds from consecutive integers.
+pub fn splitmix64(x: u64) -> u64 {
+    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+impl SweepSpec {
+    pub fn from_toml_str(text: &str, source_name: &str) -> Result<SweepSpec, SweepError> {
+        let err = |message: String| SweepError::Parse { source_name: source_name.into(), message };
+        let de = toml::Deserializer::parse(text).map_err(|e| err(e.to_string()))?;
+        serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            err(format!("at `{path}`: {}", e.into_inner()))
+        })
+    }
+
+    pub fn from_json_str(text: &str, source_name: &str) -> Result<SweepSpec, SweepError> {
+        let mut de = serde_json::Deserializer::from_str(text);
+        serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let path = e.path().to_string();
+            SweepError::Parse { source_name: source_name.into(), message: format!("at `{path}`: {}", e.into_inner()) }
+        })
+    }
+
+    /// Reads a sweep file; returns it and its folder (for a relative `base`).
+    pub fn load(path: &Path) -> Result<(SweepSpec, PathBuf), SweepError> {
+        let name = path.display().to_string();
+        let text =
+            std::fs::read_to_string(path).map_err(|e| SweepError::Io { path: name.clone(), message: e.to_string() })?;
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Ok((SweepSpec::from_toml_str(&text, &name)?, dir))
+    }
+
+    fn invalid(&self, message: String) -> SweepError {
+        SweepError::Invalid { sweep: self.name.clone(), message }
+    }
+
+    /// Number of samples: grid points × `samples` (checked: 1 to [`MAX_SAMPLES`]).
+    pub fn count(&self) -> Result<usize, SweepError> {
+        let mut n = self.samples;
+        for (k, v) in &self.grid {
+            if v.is_empty() {
+                return Err(self.invalid(format!("grid field `{k}` has no values")));
+            }
+            n = n
+                .checked_mul(v.len())
+                .filter(|n| *n <= MAX_SAMPLES)
+                .ok_or_else(|| self.invalid(format!("more than {MAX_SAMPLES} samples; split the sweep")))?;
+        }
+        if n == 0 || n > MAX_SAMPLES {
+            return Err(self.invalid(format!("{n} samples: between 1 and {MAX_SAMPLES}")));
+        }
+        Ok(n)
+    }
+
+    /// Checks the distributions and that the sweep is not empty.
+    pub fn validate(&self) -> Result<usize, SweepError> {
+        for (k, d) in &self.random {
+            let ok = match d {
+                Distribution::Uniform { low, high } => low.is_finite() && high.is_finite() && low <= high,
+                Distribution::Normal { mean, std } => mean.is_finite() && std.is_finite() && *std >= 0.0,
+                Distribution::Choice { values } => !values.is_empty(),
+            };
+            if !ok {
+                return Err(self.invalid(format!("random field `{k}`: invalid distribution {d:?}")));
+            }
+            if self.grid.contains_key(k) {
+                return Err(self.invalid(format!("field `{k}` is both on the grid and random")));
+            }
+        }
+        self.count()
+    }
+
+    /// The identity of sample `index` (`0..len`).
+    pub fn sample(&self, index: usize) -> SampleSpec {
+        let seed = splitmix64(self.seed.wrapping_add(index as u64));
+        let mut values = Vec::new();
+        // Grid coordinates: the draw index is the fastest, then the last grid key.
+        let mut rest = index / self.samples.max(1);
+        let keys: Vec<_> = self.grid.iter().collect();
+        let mut grid_values = Vec::with_capacity(keys.len());
+        for (k, v) in keys.iter().rev() {
+            grid_values.push(((*k).clone(), v[rest % v.len()].clone()));
+            rest /= v.len();
+        }
+        grid_values.reverse();
+        values.extend(grid_values);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        for (k, d) in &self.random {
+            let v = match d {
+                Distribution::Uniform { low, high } => {
+                    Value::from(if low == high { *low } else { rng.random_range(*low..*high) })
+                }
+                Distribution::Normal { mean, std } => {
+                    let u1: f64 = rng.random_range(f64::EPSILON..1.0);
+                    let u2: f64 = rng.random_range(0.0..1.0);
+                    Value::from(mean + std * (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos())
+                }
+                Distribution::Choice { values } => values[rng.random_range(0..values.len())].clone(),
+            };
+            values.push((k.clone(), v));
+        }
+        SampleSpec { index, seed, values }
+    }
+
+    /// The scenario of sample `index`: `base` with its values set and, unless
+    /// the sweep sets it, `perturbation.seed` = the sample's seed.
+    pub fn sample_scenario(&self, base: &Scenario, index: usize) -> Result<(SampleSpec, Scenario), ScenarioError> {
+        let sample = self.sample(index);
+        let mut v = serde_json::to_value(base).map_err(|e| ScenarioError::Parse {
+            source_name: base.name.clone(),
+            message: format!("cannot represent the scenario: {e}"),
+        })?;
+        if !sample.values.iter().any(|(k, _)| k == "perturbation.seed") {
+            set_path(&mut v, "perturbation.seed", Value::from(sample.seed)).map_err(|m| bad_field(base, m))?;
+        }
+        for (k, val) in &sample.values {
+            set_path(&mut v, k, val.clone()).map_err(|m| bad_field(base, m))?;
+        }
+        set_path(&mut v, "name", Value::from(format!("{}#{}", base.name, index))).map_err(|m| bad_field(base, m))?;
+        let source = format!("{} sample {index}", self.name);
+        let text = v.to_string();
+        let mut de = serde_json::Deserializer::from_str(&text);
+        let s: Scenario = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let path = e.path().to_string();
+            ScenarioError::Parse { source_name: source, message: format!("at `{path}`: {}", e.into_inner()) }
+        })?;
+        Ok((sample, s))
+    }
+
+    /// Loads the base scenario (`base_dir`: the sweep file's folder).
+    pub fn base_scenario(&self, base_dir: Option<&Path>) -> Result<(Scenario, Option<PathBuf>), SweepError> {
+        let wrap = |source| SweepError::Base { sweep: self.name.clone(), source };
+        let joined = base_dir.map(|d| d.join(&self.base)).filter(|p| p.exists());
+        let target = joined.as_ref().map_or(self.base.clone(), |p| p.display().to_string());
+        let (s, path) = Scenario::load(&target).map_err(wrap)?;
+        Ok((s, path.and_then(|p| p.parent().map(Path::to_path_buf))))
+    }
+}
+
+fn bad_field(base: &Scenario, message: String) -> ScenarioError {
+    ScenarioError::Parse { source_name: base.name.clone(), message }
+}
+
+/// Sets `path` (dot-separated keys; numbers index arrays) in `v`, creating
+/// objects where the scenario has none yet (an optional section left out).
+fn set_path(v: &mut Value, path: &str, value: Value) -> Result<(), String> {
+    let mut cur = v;
+    let parts: Vec<&str> = path.split('.').collect();
+    for (i, key) in parts.iter().enumerate() {
+        let last = i + 1 == parts.len();
+        if cur.is_null() {
+            *cur = Value::Object(Default::default());
+        }
+        cur = match cur {
+            Value::Object(map) => {
+                if last {
+                    map.insert((*key).to_string(), value);
+                    return Ok(());
+                }
+                map.entry((*key).to_string()).or_insert(Value::Null)
+            }
+            Value::Array(items) => {
+                let idx: usize = key.parse().map_err(|_| format!("`{path}`: `{key}` is not an array index"))?;
+                let n = items.len();
+                let item =
+                    items.get_mut(idx).ok_or_else(|| format!("`{path}`: index {idx} is past the {n} entries"))?;
+                if last {
+                    *item = value;
+                    return Ok(());
+                }
+                item
+            }
+            other => return Err(format!("`{path}`: `{key}` is inside a {} value", kind(other))),
+        };
+    }
+    Ok(())
+}
+
+fn kind(v: &Value) -> &'static str {
+    match v {
+        Value::Null => "null",
+        Value::Bool(_) => "boolean",
+        Value::Number(_) => "number",
+        Value::String(_) => "string",
+        Value::Array(_) => "array",
+        Value::Object(_) => "table",
+    }
+}
+
+/// Runs one sample; a scenario that cannot be built or run gives an `error` row.
+pub fn run_sample(spec: &SweepSpec, base: &Scenario, base_dir: Option<&Path>, index: usize) -> SampleResult {
+    let (sample, result) = match spec.sample_scenario(base, index) {
+        Ok((sample, s)) => (sample, s.run_report(base_dir, &mut NullRecorder)),
+        Err(e) => (spec.sample(index), Err(e)),
+    };
+    match result {
+        Ok(r) => metrics(sample, &r),
+        Err(e) => SampleResult {
+            sample,
+            outcome: "error".into(),
+            message: e.to_string(),
+            steps: 0,
+            duration_s: 0.0,
+            distance_m: 0.0,
+            rms_error_rad: f64::NAN,
+            rms_error_per_joint_rad: [f64::NAN; 6],
+            max_error_rad: f64::NAN,
+            peak_torque_ratio: f64::NAN,
+            saturated_samples: 0,
+            min_balance_margin_m: None,
+            last_period_rms_rad: None,
+        },
+    }
+}
+
+fn metrics(sample: SampleSpec, r: &RunReport) -> SampleResult {
+    let s = &r.summary;
+    let rms = s.rms_error_rad;
+    let ratio = (0..6).filter_map(|j| s.torque_limit_nm[j].map(|l| s.peak_torque_nm[j] / l)).fold(0.0, f64::max);
+    let last_period = r
+        .tracking
+        .period_s
+        .and_then(|_| r.tracking.periods.iter().rev().find(|p| p.complete).map(|p| p.rms_error_total_rad));
+    SampleResult {
+        sample,
+        outcome: s.outcome.name().into(),
+        message: s.outcome.to_string(),
+        steps: s.steps,
+        duration_s: s.duration_s,
+        distance_m: s.distance_m,
+        rms_error_rad: (rms.norm_squared() / 6.0).sqrt(),
+        rms_error_per_joint_rad: [rms[0], rms[1], rms[2], rms[3], rms[4], rms[5]],
+        max_error_rad: s.max_error_rad.max(),
+        peak_torque_ratio: ratio,
+        saturated_samples: s.saturated_samples.iter().sum(),
+        min_balance_margin_m: s.min_balance_margin_m,
+        last_period_rms_rad: last_period,
+    }
+}
+
+/// Runs `indices` (all samples when `None`) in parallel on the current rayon
+/// pool; `progress` is called once per finished sample (from any thread).
+/// Rows come back in the order of `indices`.
+pub fn run_sweep(
+    spec: &SweepSpec,
+    base_dir: Option<&Path>,
+    indices: Option<&[usize]>,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<SampleResult>, SweepError> {
+    let n = spec.validate()?;
+    let (base, scenario_dir) = spec.base_scenario(base_dir)?;
+    let all: Vec<usize>;
+    let indices = match indices {
+        Some(ix) => {
+            if let Some(bad) = ix.iter().find(|&&i| i >= n) {
+                return Err(spec.invalid(format!("sample index {bad} is past the {n} samples")));
+            }
+            ix
+        }
+        None => {
+            all = (0..n).collect();
+            &all
+        }
+    };
+    Ok(indices
+        .par_iter()
+        .map(|&i| {
+            let r = run_sample(spec, &base, scenario_dir.as_deref(), i);
+            progress();
+            r
+        })
+        .collect())
+}
+
+/// The CSV header of [`write_csv`]: identity, varied fields, metrics.
+pub fn csv_header(spec: &SweepSpec) -> Vec<String> {
+    let mut h = vec!["index".to_string(), "seed".to_string()];
+    h.extend(spec.grid.keys().cloned());
+    h.extend(spec.random.keys().cloned());
+    for m in ["outcome", "steps", "duration_s", "distance_m", "rms_error_rad"] {
+        h.push(m.into());
+    }
+    for j in icub_dynamics::JOINT_NAMES {
+        h.push(format!("rms_error_{j}_rad"));
+    }
+    for m in [
+        "max_error_rad",
+        "peak_torque_ratio",
+        "saturated_samples",
+        "min_balance_margin_m",
+        "last_period_rms_rad",
+        "message",
+    ] {
+        h.push(m.into());
+    }
+    h
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) { format!("\"{}\"", s.replace('"', "\"\"")) } else { s.to_string() }
+}
+
+fn num(v: f64) -> String {
+    if v.is_nan() { String::new() } else { format!("{v}") }
+}
+
+/// Writes the rows as CSV (shortest round-trip floats; empty cells for missing values).
+pub fn write_csv(spec: &SweepSpec, rows: &[SampleResult], out: &mut dyn std::io::Write) -> std::io::Result<()> {
+    writeln!(out, "{}", csv_header(spec).iter().map(|h| csv_field(h)).collect::<Vec<_>>().join(","))?;
+    for r in rows {
+        let mut cells = vec![r.sample.index.to_string(), r.sample.seed.to_string()];
+        for (_, v) in &r.sample.values {
+            cells.push(csv_field(&match v {
+                Value::String(s) => s.clone(),
+                other => other.to_string(),
+            }));
+        }
+        cells.push(r.outcome.clone());
+        cells.push(r.steps.to_string());
+        cells.extend([num(r.duration_s), num(r.distance_m), num(r.rms_error_rad)]);
+        cells.extend(r.rms_error_per_joint_rad.iter().map(|v| num(*v)));
+        cells.extend([num(r.max_error_rad), num(r.peak_torque_ratio), r.saturated_samples.to_string()]);
+        cells.push(r.min_balance_margin_m.map_or(String::new(), num));
+        cells.push(r.last_period_rms_rad.map_or(String::new(), num));
+        cells.push(csv_field(&r.message));
+        writeln!(out, "{}", cells.join(","))?;
+    }
+    Ok(())
+}
