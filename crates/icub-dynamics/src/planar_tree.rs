@@ -133,6 +133,8 @@ pub struct PlanarTree<const N: usize> {
     /// (decreasing `k`); the first `n_edges` entries are used.
     edges: [(usize, usize); N],
     n_edges: usize,
+    /// `Q = 0` (every CoM on its link axis, the report's model): the pair terms drop their `Q` half.
+    q_zero: bool,
     a0: SVector<f64, N>,
     /// Kinetic-energy coefficients: `P` symmetric, `Q` antisymmetric (kg m^2).
     p: SMatrix<f64, N, N>,
@@ -225,6 +227,7 @@ impl<const N: usize> PlanarTree<N> {
             sign_outer,
             edges,
             n_edges,
+            q_zero: q.iter().all(|&v| v == 0.0),
             a0,
             p,
             q,
@@ -310,7 +313,12 @@ impl<const N: usize> PlanarTree<N> {
         for i in 0..N {
             m[(i, i)] = self.p[(i, i)];
             for j in 0..i {
-                let v = self.p[(i, j)] * tr.cos_diff(i, j) + self.q[(i, j)] * tr.sin_diff(i, j);
+                // With Q = 0 the Q term is +-0 and adds nothing: skipping it gives the same value.
+                let v = if self.q_zero {
+                    self.p[(i, j)] * tr.cos_diff(i, j)
+                } else {
+                    self.p[(i, j)] * tr.cos_diff(i, j) + self.q[(i, j)] * tr.sin_diff(i, j)
+                };
                 m[(i, j)] = v;
                 m[(j, i)] = v;
             }
@@ -329,6 +337,22 @@ impl<const N: usize> PlanarTree<N> {
         let mut m = SMatrix::<f64, N, N>::zeros();
         let mut h = SVector::<f64, N>::zeros();
         let ad2 = ad.component_mul(ad);
+        if self.q_zero {
+            // Q = 0: the same values without the Q half of every pair term.
+            for i in 0..N {
+                m[(i, i)] = self.p[(i, i)];
+                for j in 0..i {
+                    let p = self.p[(i, j)];
+                    let mij = p * tr.cos_diff(i, j);
+                    m[(i, j)] = mij;
+                    m[(j, i)] = mij;
+                    let sij = p * tr.sin_diff(i, j);
+                    h[i] += sij * ad2[j];
+                    h[j] -= sij * ad2[i];
+                }
+            }
+            return (m, h);
+        }
         for i in 0..N {
             m[(i, i)] = self.p[(i, i)];
             for j in 0..i {
