@@ -182,7 +182,7 @@ fn tracking_dict<'py>(py: Python<'py>, t: &TrackingReport) -> PyResult<Bound<'py
     Ok(d)
 }
 
-/// The built-in scenarios as ``(name, description)`` pairs, the default (``walk_pd``) first.
+/// The built-in scenarios as ``(name, description)`` pairs, in the order ``icub-sim scenarios`` lists them.
 ///
 /// Raises ``icub_walk.ScenarioError`` if a built-in scenario does not parse.
 #[pyfunction]
