@@ -4,7 +4,8 @@
 //!
 //! [`TrackingStats`] is a [`Recorder`]: run it beside the log and call
 //! [`TrackingStats::report`] at the end. It keeps one period of samples for
-//! the lag, so its memory does not grow with the run.
+//! the lag (none for a reference without a period), so its memory does not
+//! grow with the run.
 
 use icub_dynamics::nalgebra::Vector6;
 
@@ -36,9 +37,9 @@ pub struct TrackingReport {
     /// Largest |applied torque| per joint over the run (N m).
     pub peak_torque_nm: Vector6<f64>,
     /// Delay of each joint's actual angle behind its reference over the last
-    /// complete period (s): the shift in `[−T/4, T/4]` that maximises their
-    /// circular cross-correlation (zero mean), at the sample period. `None`
-    /// without a complete period.
+    /// complete period (s): the shift in `[−T/4, T/4]` (at most ±0.25 s) that
+    /// maximises their circular cross-correlation (zero mean), at the sample
+    /// period. `None` for a reference without a period, or before a period is complete.
     pub phase_lag_s: Option<Vector6<f64>>,
     /// RMS error per joint over the last complete period after removing the
     /// lag, `q(t + lag)` against `q_ref(t)` (rad): what is left when a phase
@@ -136,7 +137,10 @@ impl Recorder for TrackingStats {
         self.peak = self.peak.sup(&a);
         self.sum_abs_tau += a;
         self.n += 1;
-        self.current.push((s.q, s.q_ref));
+        if self.period_s.is_some() {
+            // One period is kept for the lag; without a period there is no lag to find.
+            self.current.push((s.q, s.q_ref));
+        }
         if self.samples_per_period().is_some_and(|per| self.current_n >= per) {
             self.close_period(true);
         }
@@ -157,7 +161,7 @@ fn lag_analysis(period: &[(Vector6<f64>, Vector6<f64>)], dt_s: f64) -> Option<(V
         let q: Vec<f64> = period.iter().map(|s| s.0[j]).collect();
         let r: Vec<f64> = period.iter().map(|s| s.1[j]).collect();
         let (mq, mr) = (q.iter().sum::<f64>() / n as f64, r.iter().sum::<f64>() / n as f64);
-        let max_shift = n / 4;
+        let max_shift = (n / 4).min((0.25 / dt_s).round() as usize);
         let (mut best, mut best_corr) = (0_usize, f64::NEG_INFINITY);
         for d in 0..=max_shift.min(n - 1) {
             for shift in [d, (n - d) % n] {
