@@ -64,6 +64,10 @@ fn expm_unchecked(a: &DMatrix<f64>, n: usize) -> Result<DMatrix<f64>> {
     if norm == 0.0 {
         return Ok(eye);
     }
+    if !norm.is_finite() {
+        // The 1-norm of finite entries can overflow; the squaring count below needs it finite.
+        return Err(ControlError::Numerical { what: "matrix exponential: the 1-norm of the argument overflows" });
+    }
     let (m, squarings) = match THETA.iter().find(|(_, th)| norm <= *th) {
         Some(&(m, _)) => (m, 0u32),
         None => {
@@ -133,7 +137,14 @@ pub fn c2d(a: &DMatrix<f64>, b: &DMatrix<f64>, dt_s: f64) -> Result<(DMatrix<f64
     let mut big = DMatrix::<f64>::zeros(n + m, n + m);
     big.view_mut((0, 0), (n, n)).copy_from(&(a * dt_s));
     big.view_mut((0, n), (n, m)).copy_from(&(b * dt_s));
+    // Finite A and dt can still overflow in A dt (e.g. 1e300 each).
+    check::finite("a * dt_s and b * dt_s", &big)?;
     let e = expm_unchecked(&big, n + m)?;
+    if e.iter().any(|v| !v.is_finite()) {
+        return Err(ControlError::Numerical {
+            what: "zero-order hold: exp([A B; 0 0] dt) overflows (||A dt|| too large)",
+        });
+    }
     let phi = e.view((0, 0), (n, n)).into_owned();
     let gamma = e.view((0, n), (n, m)).into_owned();
     Ok((phi, gamma))
@@ -142,6 +153,20 @@ pub fn c2d(a: &DMatrix<f64>, b: &DMatrix<f64>, dt_s: f64) -> Result<(DMatrix<f64
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn overflowing_products_are_errors_not_hangs() {
+        let a = DMatrix::identity(2, 2) * 1e300;
+        let b = DMatrix::from_element(2, 1, 1.0);
+        let e = c2d(&a, &b, 1e300).unwrap_err();
+        assert!(e.to_string().contains("a * dt_s"), "{e}");
+        // Finite A dt whose exponential overflows.
+        let e = c2d(&(DMatrix::identity(2, 2) * 1e3), &b, 1.0).unwrap_err();
+        assert!(matches!(e, ControlError::Numerical { .. }), "{e}");
+        // A large but stable A is fine: exp(-1e6 I) = 0.
+        let (phi, _) = c2d(&(DMatrix::identity(2, 2) * -1e6), &b, 1.0).unwrap();
+        assert!(phi.amax() < 1e-300);
+    }
 
     #[test]
     fn pade_coefficients_match_higham_b13() {
