@@ -68,8 +68,8 @@ pub fn scaled_scenario(amplitude: f64, period_s: f64, strides: usize) -> Result<
         _ => return Err(not_as_built("a human gait")),
     };
     // The PD's linearisation pose: the scaled stride's mean.
-    let gait = HumanGait::winter(options)
-        .map_err(|source| ScenarioError::HumanGait { scenario: s.name.clone(), source })?;
+    let gait =
+        HumanGait::winter(options).map_err(|source| ScenarioError::HumanGait { scenario: s.name.clone(), source })?;
     let samples = gait.joint_samples();
     let mean = samples.iter().fold(icub_dynamics::nalgebra::Vector6::zeros(), |a, q| a + q) / samples.len() as f64;
     match &mut s.controller {
