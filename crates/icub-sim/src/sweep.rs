@@ -38,6 +38,12 @@ use serde_json::Value;
 use crate::record::NullRecorder;
 use crate::scenario::{RunReport, Scenario, ScenarioError};
 
+/// The built-in studies: (name, sweep TOML). Their `base` scenarios are built in too.
+pub const BUILTIN: [(&str, &str); 2] = [
+    ("robustness_static_walk_lqr", include_str!("../sweeps/robustness_static_walk_lqr.toml")),
+    ("robustness_human_pd_rc", include_str!("../sweeps/robustness_human_pd_rc.toml")),
+];
+
 /// How a random field is drawn.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
@@ -148,6 +154,15 @@ impl SweepSpec {
             let path = e.path().to_string();
             SweepError::Parse { source_name: source_name.into(), message: format!("at `{path}`: {}", e.into_inner()) }
         })
+    }
+
+    /// A built-in study by name ([`BUILTIN`]).
+    pub fn builtin(name: &str) -> Result<SweepSpec, SweepError> {
+        let (_, text) = BUILTIN.iter().find(|(n, _)| *n == name).ok_or_else(|| SweepError::Parse {
+            source_name: name.into(),
+            message: format!("no built-in sweep `{name}` (built in: {})", BUILTIN.map(|b| b.0).join(", ")),
+        })?;
+        SweepSpec::from_toml_str(text, name)
     }
 
     /// Reads a sweep file; returns it and its folder (for a relative `base`).

@@ -146,3 +146,17 @@ fn perturbations_are_seeded_and_validated() {
     let built = s.build(None).unwrap();
     assert!((built.plant.total_mass_kg() / built.model.total_mass_kg() - 1.2).abs() < 1e-12);
 }
+
+#[test]
+fn builtin_studies_parse_and_expand() {
+    for (name, _) in icub_sim::sweep::BUILTIN {
+        let s = SweepSpec::builtin(name).unwrap();
+        assert_eq!(s.name, name);
+        assert_eq!(s.validate().unwrap(), 1000);
+        let base = Scenario::builtin(&s.base).unwrap();
+        let (sample, sc) = s.sample_scenario(&base, 999).unwrap();
+        assert_eq!(sc.perturbation.seed, sample.seed);
+        assert!((0.8..=1.2).contains(&sc.perturbation.inertia_scale));
+    }
+    assert!(SweepSpec::builtin("nope").unwrap_err().to_string().contains("robustness_human_pd_rc"));
+}

@@ -39,7 +39,8 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
-    /// Run a sweep or Monte Carlo study (a sweep TOML file) in parallel; one CSV row per sample.
+    /// Run a sweep or Monte Carlo study (a sweep TOML file, or a built-in study:
+    /// robustness_static_walk_lqr, robustness_human_pd_rc) in parallel; one CSV row per sample.
     Sweep {
         spec: PathBuf,
         /// Results table (CSV).
@@ -164,7 +165,12 @@ fn sweep(
     quiet: bool,
 ) -> Result<(), String> {
     use icub_sim::sweep::{SweepSpec, run_sweep, write_csv};
-    let (spec, dir) = SweepSpec::load(spec_path).map_err(|e| e.to_string())?;
+    let name = spec_path.to_string_lossy();
+    let (spec, dir) = if !spec_path.exists() && !name.ends_with(".toml") {
+        (SweepSpec::builtin(&name).map_err(|e| e.to_string())?, PathBuf::new())
+    } else {
+        SweepSpec::load(spec_path).map_err(|e| e.to_string())?
+    };
     let n = spec.validate().map_err(|e| e.to_string())?;
     if let Some(i) = dump {
         if i >= n {
