@@ -104,20 +104,27 @@ fn main() {
         names = CASES.iter().map(|(l, s)| (l.to_string(), s.to_string())).collect();
     }
 
-    // The clock's own cost: two back-to-back reads.
-    let mut clock: Vec<u32> = (0..100_000)
+    // The clock's own cost and the machine's noise floor: two back-to-back reads,
+    // as many times as there are control steps. Whatever this shows at its tail
+    // (interrupts, preemption, the hypervisor) every figure below shows too.
+    let mut clock: Vec<u32> = (0..steps)
         .map(|_| {
             let t0 = Instant::now();
             (Instant::now() - t0).as_nanos() as u32
         })
         .collect();
     clock.sort_unstable();
+    let over = |v: &[u32], ns: u32| v.len() - v.partition_point(|&x| x < ns);
     println!(
-        "clock (two Instant::now reads): p50 {} p99.9 {} max {}; included in every figure below",
+        "clock alone (two Instant::now reads, {} times): p50 {} p99.9 {} p99.99 {} max {}; {} reads >= 10 us",
+        clock.len(),
         fmt_ns(percentile(&clock, 50.0)),
         fmt_ns(percentile(&clock, 99.9)),
-        fmt_ns(*clock.last().unwrap())
+        fmt_ns(percentile(&clock, 99.99)),
+        fmt_ns(*clock.last().unwrap()),
+        over(&clock, 10_000)
     );
+    println!("  (the clock's cost is included in every figure below; its tail is the machine's, not the code's)");
     println!(
         "{steps} timed control steps per controller (update + applied), scenarios rerun from the start as needed\n"
     );
@@ -128,7 +135,9 @@ fn main() {
         let (scenario, dir) = Scenario::load(name).unwrap_or_else(|e| panic!("{e}"));
         let base = dir.as_deref().and_then(|p| p.parent());
         let model = scenario.model(base).unwrap_or_else(|e| panic!("{e}"));
-        let mut ns: Vec<u32> = Vec::with_capacity(steps + 100_000);
+        // Touch the buffer first: page faults while recording would be the harness's, not the controller's.
+        let mut ns: Vec<u32> = vec![0; steps + 100_000];
+        ns.clear();
         let mut runs = 0usize;
         let wall = Instant::now();
         while ns.len() < steps {
@@ -176,12 +185,20 @@ fn main() {
             }
             lo = hi;
         }
-        table.push((label.clone(), p(50.0), p(99.0), p(99.9), *ns.last().unwrap()));
+        table.push((label.clone(), p(50.0), p(99.0), p(99.9), *ns.last().unwrap(), over(&ns, 10_000)));
         println!();
     }
-    println!("| controller | p50 | p99 | p99.9 | max |");
-    println!("|---|---|---|---|---|");
-    for (label, p50, p99, p999, max) in table {
-        println!("| {label} | {} | {} | {} | {} |", fmt_ns(p50), fmt_ns(p99), fmt_ns(p999), fmt_ns(max));
+    println!("| controller | p50 | p99 | p99.9 | max | steps >= 10 us |");
+    println!("|---|---|---|---|---|---|");
+    for (label, p50, p99, p999, max, slow) in table {
+        println!("| {label} | {} | {} | {} | {} | {slow} |", fmt_ns(p50), fmt_ns(p99), fmt_ns(p999), fmt_ns(max));
     }
+    println!(
+        "| clock alone (noise floor) | {} | {} | {} | {} | {} |",
+        fmt_ns(percentile(&clock, 50.0)),
+        fmt_ns(percentile(&clock, 99.0)),
+        fmt_ns(percentile(&clock, 99.9)),
+        fmt_ns(*clock.last().unwrap()),
+        over(&clock, 10_000)
+    );
 }
