@@ -17,7 +17,9 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 # official reader) and jsonschema check the simulator's MCAP logs (test_mcap_logs.py);
 # scipy and control (python-control, with slycot's SLICOT wrappers from a wheel) are the
 # references of iw.c2d and iw.dlqr (test_control.py); matplotlib and pillow draw the
-# figures and the walk GIF of `python -m icub_walk.figures` (test_figures.py).
+# figures and the walk GIF of `python -m icub_walk.figures` (test_figures.py); dask and
+# distributed run sweeps on a LocalCluster and pandas gives their results as a DataFrame
+# (test_sweep.py; without pandas iw.sweep returns a dict of numpy arrays, also tested).
 PY_DEPS=(
     "maturin==1.16.0"
     "numpy==2.4.6"
@@ -31,6 +33,9 @@ PY_DEPS=(
     "slycot==0.7.1"
     "matplotlib==3.11.2"
     "pillow==13.0.0"
+    "dask==2026.11.0"
+    "distributed==2026.11.0"
+    "pandas==3.1.2"
 )
 
 if [ ! -x .venv/bin/python ]; then

@@ -68,6 +68,12 @@ pub fn scenario_error(py: Python<'_>, e: &icub_sim::scenario::ScenarioError) -> 
     raise(py, &SCENARIO_ERROR, "ScenarioError", e.to_string())
 }
 
+/// `SweepError` (parse, invalid spec, base scenario, unreadable file) ->
+/// `icub_walk.ScenarioError`; the message names the sweep and the field.
+pub fn sweep_error(py: Python<'_>, e: &icub_sim::sweep::SweepError) -> PyErr {
+    raise(py, &SCENARIO_ERROR, "ScenarioError", e.to_string())
+}
+
 /// `ValueError` for a bad array argument (shape, dtype, non-finite entry).
 pub fn bad_array(msg: String) -> PyErr {
     PyValueError::new_err(msg)

@@ -21,6 +21,7 @@ mod control;
 mod conv;
 mod errors;
 mod sim;
+mod sweep;
 
 use conv::{out_mat6, out_points, out_vec2, out_vec6, vec6};
 
@@ -303,6 +304,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("JOINT_NAMES", PyTuple::new(m.py(), JOINT_NAMES)?)?;
     m.add_class::<Model>()?;
     sim::register(m)?;
+    sweep::register(m)?;
     control::register(m)?;
     Ok(())
 }

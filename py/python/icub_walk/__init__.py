@@ -30,6 +30,14 @@ a scenario TOML file or a dict of the same layout, and returns a
 ``simulate(s, mcap=path)`` also writes the MCAP log, and ``read_mcap(path)``
 reads any run log (also the CLI's) back into the same object.
 
+Sweeps and Monte Carlo studies (``icub_sim::sweep``, docs/sweeps.md):
+``sweep(spec, executor=None)`` runs a grid and/or random samples over scenario
+fields (a dict, a sweep TOML or a built-in study, ``builtin_sweeps()``) in Rust,
+on a rayon pool or on any ``concurrent.futures.Executor`` (a process pool, a
+Dask client's ``get_executor()``), and returns one row per sample (a pandas
+DataFrame, or a dict of numpy arrays without pandas); ``replay(spec, i)`` is
+sample ``i``'s scenario dict, ``simulate`` reruns it exactly.
+
 Bad arrays raise :class:`ValueError`; bad parameters raise
 :class:`ParameterError` (a :class:`ValueError` and an :class:`IcubWalkError`);
 a control problem without a stabilising solution raises :class:`ControlError`
@@ -43,6 +51,7 @@ from ._interop import closed_loop, to_statespace
 from ._mcap import read_mcap
 from ._native import JOINT_NAMES, Model, __version__, c2d, dlqr, scenario, scenarios
 from ._result import SimResult, simulate
+from ._sweep import builtin_sweeps, replay, run_chunk, sweep, sweep_spec
 
 __all__ = [
     "JOINT_NAMES",
@@ -55,12 +64,17 @@ __all__ = [
     "ScenarioError",
     "SimResult",
     "__version__",
+    "builtin_sweeps",
     "c2d",
     "closed_loop",
     "dlqr",
     "read_mcap",
+    "replay",
+    "run_chunk",
     "scenario",
     "scenarios",
     "simulate",
+    "sweep",
+    "sweep_spec",
     "to_statespace",
 ]

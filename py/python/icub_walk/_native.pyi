@@ -1,15 +1,30 @@
 """Type stubs of the native core (``py/src/lib.rs``). Shapes and units are in the docstrings."""
 
 import os
-from collections.abc import Mapping
-from typing import Any, Final, Union, final
+from collections.abc import Mapping, Sequence
+from typing import Any, Final, Optional, Union, final
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._types import Link
 
-__all__ = ["__version__", "JOINT_NAMES", "Model", "c2d", "dlqr", "scenario", "scenarios", "simulate"]
+__all__ = [
+    "__version__",
+    "JOINT_NAMES",
+    "Model",
+    "builtin_sweeps",
+    "c2d",
+    "dlqr",
+    "scenario",
+    "scenarios",
+    "simulate",
+    "sweep_count",
+    "sweep_from_toml",
+    "sweep_lost_rows",
+    "sweep_run",
+    "sweep_sample_scenario",
+]
 
 __version__: Final[str]
 JOINT_NAMES: Final[tuple[str, str, str, str, str, str]]
@@ -93,3 +108,32 @@ def scenarios() -> list[tuple[str, str]]:
 
 def scenario(name: Union[str, os.PathLike[str]]) -> dict[str, Any]:
     """A built-in scenario or a TOML file as a dict in ``simulate``'s layout, defaults filled in."""
+
+def sweep_count(
+    spec_json: str, base_dir: Union[str, os.PathLike[str], None] = None
+) -> int:
+    """Validates a sweep spec (JSON text) and its base scenario; the number of samples."""
+
+def sweep_run(
+    spec_json: str,
+    base_dir: Union[str, os.PathLike[str], None],
+    indices: Sequence[int],
+    threads: Optional[int] = None,
+) -> dict[str, list[Any]]:
+    """Runs the samples ``indices`` on a rayon pool (GIL released); columns as the CLI's CSV."""
+
+def sweep_lost_rows(
+    spec_json: str, indices: Sequence[int], message: str
+) -> dict[str, list[Any]]:
+    """Rows with outcome ``lost`` (identity filled in, metrics missing), as ``sweep_run``."""
+
+def sweep_sample_scenario(
+    spec_json: str, base_dir: Union[str, os.PathLike[str], None], index: int
+) -> str:
+    """The scenario of sample ``index`` as JSON text (``simulate`` reruns it exactly)."""
+
+def sweep_from_toml(text: str, source_name: str) -> str:
+    """A sweep TOML text as JSON text, defaults filled in."""
+
+def builtin_sweeps() -> list[tuple[str, str]]:
+    """The built-in studies as (name, TOML text)."""
