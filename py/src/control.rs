@@ -31,7 +31,7 @@ fn shape_str(shape: &[usize]) -> String {
 }
 
 /// A 2-D array-like of finite real numbers as a `DMatrix` (any shape, including empty).
-fn matrix(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<DMatrix<f64>> {
+pub(crate) fn matrix(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<DMatrix<f64>> {
     let py = obj.py();
     if obj.is_none() {
         return Err(bad_array(format!("{name}: expected a 2-D array, got None")));
@@ -78,7 +78,7 @@ fn matrix(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<DMatrix<f64>> {
     Ok(DMatrix::from_fn(rows, cols, |i, j| view[[i, j]]))
 }
 
-fn out<'py>(py: Python<'py>, m: &DMatrix<f64>) -> Bound<'py, PyArray2<f64>> {
+pub(crate) fn out<'py>(py: Python<'py>, m: &DMatrix<f64>) -> Bound<'py, PyArray2<f64>> {
     let arr = PyArray2::<f64>::zeros(py, [m.nrows(), m.ncols()], false);
     {
         let mut rw = arr.readwrite();

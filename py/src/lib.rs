@@ -19,6 +19,7 @@ use pyo3::types::{PyDict, PyList, PyTuple};
 
 mod control;
 mod conv;
+mod design;
 mod errors;
 mod sim;
 mod sweep;
@@ -306,5 +307,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sim::register(m)?;
     sweep::register(m)?;
     control::register(m)?;
+    design::register(m)?;
     Ok(())
 }

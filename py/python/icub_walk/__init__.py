@@ -49,7 +49,19 @@ an :class:`IcubWalkError`.
 from ._errors import ControlError, DynamicsError, IcubWalkError, LogError, ParameterError, ScenarioError
 from ._interop import closed_loop, to_statespace
 from ._mcap import read_mcap
-from ._native import JOINT_NAMES, Model, __version__, c2d, dlqr, scenario, scenarios
+from ._native import (
+    JOINT_NAMES,
+    Model,
+    RepetitiveController,
+    __version__,
+    c2d,
+    dlqr,
+    lifted_norm,
+    markov_parameters,
+    scenario,
+    scenarios,
+    second_order_pd,
+)
 from ._result import SimResult, simulate
 from ._sweep import builtin_sweeps, replay, run_chunk, sweep, sweep_spec
 
@@ -61,6 +73,7 @@ __all__ = [
     "LogError",
     "Model",
     "ParameterError",
+    "RepetitiveController",
     "ScenarioError",
     "SimResult",
     "__version__",
@@ -68,11 +81,14 @@ __all__ = [
     "c2d",
     "closed_loop",
     "dlqr",
+    "lifted_norm",
+    "markov_parameters",
     "read_mcap",
     "replay",
     "run_chunk",
     "scenario",
     "scenarios",
+    "second_order_pd",
     "simulate",
     "sweep",
     "sweep_spec",

@@ -13,11 +13,15 @@ __all__ = [
     "__version__",
     "JOINT_NAMES",
     "Model",
+    "RepetitiveController",
     "builtin_sweeps",
     "c2d",
     "dlqr",
+    "lifted_norm",
+    "markov_parameters",
     "scenario",
     "scenarios",
+    "second_order_pd",
     "simulate",
     "sweep_count",
     "sweep_from_toml",
@@ -137,3 +141,35 @@ def sweep_from_toml(text: str, source_name: str) -> str:
 
 def builtin_sweeps() -> list[tuple[str, str]]:
     """The built-in studies as (name, TOML text)."""
+
+def second_order_pd(
+    model: Model,
+    wn_rad_s: float = 50.0,
+    zeta: float = 0.9,
+    q0: Optional[ArrayLike] = None,
+    gravity_feedforward: bool = False,
+) -> dict[str, NDArray[Any]]: ...
+def markov_parameters(A: ArrayLike, B: ArrayLike, C: ArrayLike, taps: int) -> NDArray[np.float64]: ...
+def lifted_norm(markov: ArrayLike, n: int) -> float: ...
+
+@final
+class RepetitiveController:
+    def __new__(
+        cls, markov: ArrayLike, period: int, beta: float = 1.0, taps: Optional[int] = None
+    ) -> RepetitiveController: ...
+    def correction(self) -> NDArray[np.float64]: ...
+    def commit(self, e: ArrayLike, u: ArrayLike) -> None: ...
+    def step(self, e: ArrayLike) -> NDArray[np.float64]: ...
+    def reset(self) -> None: ...
+    @property
+    def period(self) -> int: ...
+    @property
+    def taps(self) -> int: ...
+    @property
+    def beta(self) -> float: ...
+    @property
+    def lifted_norm(self) -> float: ...
+    @property
+    def beta_max(self) -> float: ...
+    @property
+    def is_monotone(self) -> bool: ...
