@@ -1,7 +1,8 @@
-//! Bindings of the report's section 8 designs: the second-order PD of stage 1
-//! (`second_order_pd`) and the adjoint repetitive controller of stage 2
-//! (`RepetitiveController`, `markov_parameters`, `lifted_norm`). Conversion,
-//! dispatch and error mapping only.
+//! Bindings of the report's designs: the reduced-order observer and LQR with
+//! integral action of section 7 (`reduced_observer`, `integral_lqr`), the
+//! second-order PD of section 8.2 (`second_order_pd`) and the adjoint
+//! repetitive controller of 8.3 (`RepetitiveController`, `markov_parameters`,
+//! `lifted_norm`). Conversion, dispatch and error mapping only.
 
 use icub_control::nalgebra::DMatrix;
 use icub_control::{AdjointRc, SecondOrderPlant};
@@ -250,8 +251,103 @@ impl RepetitiveController {
     }
 }
 
-/// Adds the section 8 designs to the module.
+/// The reduced-order observer of report eq. 235 for the discrete plant
+/// ``x[k+1] = Phi x + Gamma u`` with ``x = (x1, x2)``, the first ``n1`` states
+/// measured, and error dynamics ``e[k+1] = F e[k]`` (``F`` (n2, n2), default
+/// ``0.9 I``, the report's). Returns a dict ``F``, ``E``, ``H``, ``K`` with
+/// ``z[k+1] = F z + E x1 + H u`` and ``x2_hat = z + K x1``, and ``phi12_condition``.
+#[pyfunction]
+#[pyo3(signature = (Phi, Gamma, n1, F = None))]
+#[allow(non_snake_case)]
+pub fn reduced_observer<'py>(
+    py: Python<'py>,
+    Phi: &Bound<'py, PyAny>,
+    Gamma: &Bound<'py, PyAny>,
+    n1: usize,
+    F: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (phi, gamma) = (matrix(Phi, "Phi")?, matrix(Gamma, "Gamma")?);
+    let f = match F {
+        Some(f) => matrix(f, "F")?,
+        None => DMatrix::identity(phi.nrows().saturating_sub(n1), phi.nrows().saturating_sub(n1)) * 0.9,
+    };
+    let o = icub_control::reduced_observer(&phi, &gamma, n1, &f).map_err(|e| control_error(py, &e))?;
+    let d = PyDict::new(py);
+    d.set_item("F", out(py, &o.f))?;
+    d.set_item("E", out(py, &o.e))?;
+    d.set_item("H", out(py, &o.h))?;
+    d.set_item("K", out(py, &o.k))?;
+    d.set_item("phi12_condition", o.phi12_condition)?;
+    Ok(d)
+}
+
+/// LQR with integral action (report eq. 236-239) on the discrete plant
+/// ``(Phi, Gamma)``, the first ``n1`` states the measured positions: weights
+/// ``Qp`` (n1,), ``Qv`` (n - n1,), ``Qi`` (n1,) (diagonals) and ``R`` (m, m);
+/// by default the report's (section 7.3, six joints). Returns a dict: ``K``
+/// (m, n + n1) with ``u = -K x_d``, ``x_d = (x1, x2, x_a)``, its blocks ``L11``,
+/// ``L12``, ``L2``, the augmented ``Phi_d``, ``Gamma_d``, the Riccati solution
+/// ``S``, ``residual`` and ``iterations``.
+#[pyfunction]
+#[pyo3(signature = (Phi, Gamma, n1, Qp = None, Qv = None, Qi = None, R = None))]
+#[allow(non_snake_case, clippy::too_many_arguments)]
+pub fn integral_lqr<'py>(
+    py: Python<'py>,
+    Phi: &Bound<'py, PyAny>,
+    Gamma: &Bound<'py, PyAny>,
+    n1: usize,
+    Qp: Option<&Bound<'py, PyAny>>,
+    Qv: Option<&Bound<'py, PyAny>>,
+    Qi: Option<&Bound<'py, PyAny>>,
+    R: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    use icub_control::nalgebra::DVector;
+    let (phi, gamma) = (matrix(Phi, "Phi")?, matrix(Gamma, "Gamma")?);
+    let report = icub_control::IntegralWeights::report();
+    let diag =
+        |o: Option<&Bound<'py, PyAny>>, name: &str, default: &DVector<f64>, len: usize| -> PyResult<DVector<f64>> {
+            match o {
+                Some(v) => Ok(DVector::from_vec(vector(v, name, len)?)),
+                None if default.len() == len => Ok(default.clone()),
+                None => Err(PyValueError::new_err(format!(
+                    "{name}: the report's default has {} entries, this plant needs {len}; give {name}",
+                    default.len()
+                ))),
+            }
+        };
+    let n = phi.nrows();
+    let w = icub_control::IntegralWeights {
+        qp: diag(Qp, "Qp", &report.qp, n1)?,
+        qv: diag(Qv, "Qv", &report.qv, n.saturating_sub(n1))?,
+        qi: diag(Qi, "Qi", &report.qi, n1)?,
+        r: match R {
+            Some(r) => matrix(r, "R")?,
+            None if gamma.ncols() == report.r.nrows() => report.r.clone(),
+            None => return Err(PyValueError::new_err("R: the report's default is 6 x 6; give R for this plant")),
+        },
+    };
+    let l = py.detach(|| icub_control::integral_lqr(&phi, &gamma, n1, &w)).map_err(|e| control_error(py, &e))?;
+    let d = PyDict::new(py);
+    for (k, m) in [
+        ("K", &l.k),
+        ("L11", &l.l11),
+        ("L12", &l.l12),
+        ("L2", &l.l2),
+        ("Phi_d", &l.phi_d),
+        ("Gamma_d", &l.gamma_d),
+        ("S", &l.s),
+    ] {
+        d.set_item(k, out(py, m))?;
+    }
+    d.set_item("residual", l.residual)?;
+    d.set_item("iterations", l.iterations)?;
+    Ok(d)
+}
+
+/// Adds the section 7-8 designs to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(reduced_observer, m)?)?;
+    m.add_function(wrap_pyfunction!(integral_lqr, m)?)?;
     m.add_function(wrap_pyfunction!(second_order_pd, m)?)?;
     m.add_function(wrap_pyfunction!(markov_parameters, m)?)?;
     m.add_function(wrap_pyfunction!(lifted_norm, m)?)?;

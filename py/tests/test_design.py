@@ -123,3 +123,44 @@ def test_repetitive_controller_warns_and_rejects():
         rc.step(np.zeros(3))
     with pytest.raises(ValueError, match="u"):
         rc.commit(np.zeros(2), [1.0, float("inf")])
+
+
+def _robot_zoh():
+    m = iw.Model()
+    A, B = m.linearize(np.zeros(6))
+    return iw.c2d(A, B, 1e-3)
+
+
+def test_reduced_observer_error_decays_as_F():
+    phi, gamma = _robot_zoh()
+    o = iw.reduced_observer(phi, gamma, 6)
+    np.testing.assert_allclose(o["F"], 0.9 * np.eye(6), atol=1e-12)
+    # On the linear plant the estimation error obeys e[k+1] = F e[k] for any input.
+    rng = np.random.default_rng(1)
+    x = rng.standard_normal(12) * 0.01
+    z = np.zeros(6)
+    e0 = None
+    for k in range(30):
+        x1, x2 = x[:6], x[6:]
+        e = x2 - (z + o["K"] @ x1)
+        if e0 is None:
+            e0 = e
+        np.testing.assert_allclose(e, 0.9**k * e0, rtol=1e-7, atol=1e-12)
+        u = rng.standard_normal(6)
+        z = o["F"] @ z + o["E"] @ x1 + o["H"] @ u
+        x = phi @ x + gamma @ u
+    with pytest.raises(ValueError, match="F"):
+        iw.reduced_observer(phi, gamma, 6, F=np.eye(6) * 1.5)
+
+
+def test_integral_lqr_matches_dlqr_on_the_augmented_plant():
+    phi, gamma = _robot_zoh()
+    d = iw.integral_lqr(phi, gamma, 6)
+    assert d["K"].shape == (6, 18) and d["residual"] < 1e-9
+    q = np.diag(np.concatenate([[1e6, 1e6, 1e4, 1e6, 1e4, 1e6], np.full(6, 1e-4), np.full(6, 1e-1)]))
+    k, s, e = iw.dlqr(d["Phi_d"], d["Gamma_d"], q, np.eye(6))
+    np.testing.assert_allclose(d["K"], k, rtol=1e-8, atol=1e-8 * np.abs(k).max())
+    np.testing.assert_allclose(d["K"], np.hstack([d["L11"], d["L12"], d["L2"]]))
+    assert np.max(np.abs(np.linalg.eigvals(d["Phi_d"] - d["Gamma_d"] @ d["K"]))) < 1.0
+    with pytest.raises(ValueError, match="Qp"):
+        iw.integral_lqr(phi[:4, :4], gamma[:4, :2], 2)

@@ -17,8 +17,10 @@ __all__ = [
     "builtin_sweeps",
     "c2d",
     "dlqr",
+    "integral_lqr",
     "lifted_norm",
     "markov_parameters",
+    "reduced_observer",
     "scenario",
     "scenarios",
     "second_order_pd",
@@ -149,6 +151,16 @@ def second_order_pd(
     q0: Optional[ArrayLike] = None,
     gravity_feedforward: bool = False,
 ) -> dict[str, NDArray[Any]]: ...
+def reduced_observer(Phi: ArrayLike, Gamma: ArrayLike, n1: int, F: Optional[ArrayLike] = None) -> dict[str, Any]: ...
+def integral_lqr(
+    Phi: ArrayLike,
+    Gamma: ArrayLike,
+    n1: int,
+    Qp: Optional[ArrayLike] = None,
+    Qv: Optional[ArrayLike] = None,
+    Qi: Optional[ArrayLike] = None,
+    R: Optional[ArrayLike] = None,
+) -> dict[str, Any]: ...
 def markov_parameters(A: ArrayLike, B: ArrayLike, C: ArrayLike, taps: int) -> NDArray[np.float64]: ...
 def lifted_norm(markov: ArrayLike, n: int) -> float: ...
 
