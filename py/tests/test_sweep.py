@@ -300,3 +300,38 @@ def test_same_results_on_a_dask_local_cluster(dask_client, serial):
     assert len(dask_client.scheduler_info()["workers"]) == 2
     ex = dask_client.get_executor()
     assert_same(iw.sweep(SPEC, ex, chunk_size=3, table=False), serial)
+
+
+# --- The built-in robustness study --------------------------------------------------
+
+
+def test_robustness_study_command(tmp_path):
+    pytest.importorskip("matplotlib")
+    import sys
+
+    out = tmp_path / "study"
+    proc = subprocess.run(
+        [sys.executable, "-m", "icub_walk.studies", "robustness", "--out", str(out), "--samples", "6"],
+        capture_output=True, text=True, timeout=600,
+    )
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    for name in iw.builtin_sweeps():
+        assert f"{name}:" in proc.stdout
+        rows = list(csv.reader((out / f"{name}.csv").read_text().splitlines()))
+        assert len(rows) == 7 and rows[0][:2] == ["index", "seed"]
+    assert proc.stdout.count("success rate") == 2 and "RMS error of completed runs" in proc.stdout
+    assert (out / "robustness.png").stat().st_size > 20_000
+    # The CSV rows are the sweep's rows.
+    from icub_walk import studies
+
+    spec = iw.sweep_spec("robustness_human_pd_rc")
+    spec["samples"] = 6
+    t = iw.sweep(spec, table=False)
+    st = studies.statistics(t)
+    assert st["samples"] == 6 and 0.0 <= st["success_rate"] <= 1.0
+    rows = list(csv.reader((out / "robustness_human_pd_rc.csv").read_text().splitlines()))
+    assert [float(r[rows[0].index("rms_error_rad")] or "nan") for r in rows[1:]] == pytest.approx(
+        t["rms_error_rad"].tolist(), rel=0, abs=0, nan_ok=True
+    )
+    ms = studies.mass_scale(t)
+    assert np.all((ms > 0.8) & (ms < 1.2))
