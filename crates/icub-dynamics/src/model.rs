@@ -233,12 +233,16 @@ impl Model {
     }
 
     /// Inverse dynamics `τ = M q̈ + B q̇ + F + g` (N m).
+    #[inline]
     pub fn inverse_dynamics(&self, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> Vector6<f64> {
+        // In absolute angles, where M_a and S ȧ² share their trigonometry and no
+        // joint-space M is formed: τ = Tᵀ (M_a ä + S ȧ² + g_a) + A q̈ + F, ä = T q̈.
         let tr = self.tree.trig(q);
-        self.mass_matrix_trig(&tr) * qdd
-            + self.tree.coriolis_forces(&tr, qd)
-            + self.tree.gravity(&tr)
-            + self.friction(qd)
+        let ad = self.tree.abs_rates(qd);
+        let (m_abs, h_abs) = self.tree.mass_matrix_and_bias_abs(&tr, &ad);
+        let add = self.tree.map(qdd);
+        let y = m_abs * add + h_abs + self.tree.gravity_abs(&tr);
+        self.tree.map_transpose(&y) + self.armature.component_mul(qdd) + self.friction(qd)
     }
 
     /// Kinetic energy `½ q̇ᵀ M q̇` (armature included) and potential energy (J).
