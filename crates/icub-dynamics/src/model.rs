@@ -67,10 +67,19 @@ pub struct Model {
     icub_edges: bool,
     /// Some joint has Coulomb friction.
     has_coulomb: bool,
+    /// `M_a + T⁻ᵀ A T⁻¹` has the sparsity of [`ICUB_CHAINS`] (checked at construction;
+    /// true without armature): the forward dynamics then uses the tree `LTDL` solve.
+    tree_sparse: bool,
 }
 
 /// The angle tree of the six links, leaves first: `(k, angle_parent(k))` (report Figure 1).
 const ICUB_ANGLE_EDGES: [(usize, usize); 5] = [(5, 4), (4, 2), (3, 2), (2, 1), (1, 0)];
+
+/// The kinematic tree of the six links: the ancestors of each link from its
+/// parent to the root. The pelvis and trunk (2, 3) and the swing leg (4, 5)
+/// hang off the stance thigh (1) on different branches, so `M_a` is zero
+/// between them (without armature, which couples the swing hip to the pelvis).
+const ICUB_CHAINS: [&[usize]; 6] = [&[], &[0], &[1, 0], &[2, 1, 0], &[1, 0], &[4, 1, 0]];
 
 impl Model {
     /// Validates `params` and precomputes the closed-form coefficients.
@@ -85,9 +94,15 @@ impl Model {
         let armature_abs = t_inv.transpose() * Matrix6::from_diagonal(&armature) * t_inv;
         let icub_edges = tree.angle_edges() == ICUB_ANGLE_EDGES;
         let has_coulomb = j.coulomb_nm.iter().any(|&c| c != 0.0);
+        let related = |a: usize, b: usize| a == b || ICUB_CHAINS[a].contains(&b) || ICUB_CHAINS[b].contains(&a);
+        let chains_match = (0..NJ).all(|k| tree.links()[k].parent == ICUB_CHAINS[k].first().copied());
+        let tree_sparse = chains_match
+            && (0..NJ)
+                .all(|a| (0..NJ).all(|b| related(a, b) || (!tree.couples_abs(a, b) && armature_abs[(a, b)] == 0.0)));
         Ok(Model {
             icub_edges,
             has_coulomb,
+            tree_sparse,
             armature,
             armature_abs,
             viscous: Vector6::from(j.viscous_nms_per_rad),
@@ -205,7 +220,13 @@ impl Model {
         let ad = self.tree.abs_rates(qd);
         let (m_abs, h_abs) = self.tree.mass_matrix_and_bias_abs(tr, &ad);
         let rhs = self.tree.map_inverse_transpose(&(tau - self.friction(qd))) - h_abs - self.tree.gravity_abs(tr);
-        match crate::ldlt::solve_spd(&(m_abs + self.armature_abs), &rhs) {
+        let solved = if self.tree_sparse {
+            // No armature here (or none coupling the branches): M_a alone has the tree sparsity.
+            crate::ldlt::solve_spd_tree(&(m_abs + self.armature_abs), &rhs, &ICUB_CHAINS)
+        } else {
+            crate::ldlt::solve_spd(&(m_abs + self.armature_abs), &rhs)
+        };
+        match solved {
             Some(acc_abs) => Ok(self.tree.map_inverse(&acc_abs)),
             None => Err(DynamicsError::MassMatrixNotSpd { input: "q" }),
         }
@@ -437,4 +458,22 @@ fn lumped_links(p: &Params) -> [Link; NJ] {
     }
     .with_tip_mass(p.foot.mass_kg);
     [stance_shank, stance_thigh, pelvis, trunk, swing_thigh, swing_shank]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The iCub model takes the constant-topology fast paths; armature (which couples
+    /// the swing hip to the pelvis in absolute angles) switches the tree solve off.
+    #[test]
+    fn icub_takes_the_constant_topology_paths() {
+        let m = Model::icub();
+        assert!(m.icub_edges && m.tree_sparse);
+        let with_armature = Model::new(Params::icub_with_armature()).unwrap();
+        assert!(with_armature.icub_edges && !with_armature.tree_sparse);
+        let mut offsets = Params::icub();
+        offsets.use_com_offsets = true;
+        assert!(Model::new(offsets).unwrap().tree_sparse);
+    }
 }

@@ -263,6 +263,11 @@ impl<const N: usize> PlanarTree<N> {
         self.grav_cos[j]
     }
 
+    /// Whether `M_a,ij` can be nonzero: `P_ij` or `Q_ij` is.
+    pub fn couples_abs(&self, i: usize, j: usize) -> bool {
+        self.p[(i, j)] != 0.0 || self.q[(i, j)] != 0.0
+    }
+
     /// Whether link `j` lies on the chain to link `k`'s proximal joint.
     pub fn is_ancestor(&self, j: usize, k: usize) -> bool {
         self.ancestors[k][j]
