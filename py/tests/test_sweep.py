@@ -3,6 +3,7 @@ rows serially, on a rayon pool, on a process pool and on a Dask LocalCluster; re
 one sample; failures as rows; a dead worker's chunk retried; the CLI's CSV."""
 
 import csv
+import functools
 import math
 import multiprocessing
 import os
@@ -238,10 +239,10 @@ def test_bad_specs_name_the_problem(tmp_path):
 # --- A worker that dies mid-sweep --------------------------------------------------
 
 
-def crash_once(spec_json, base_dir, indices, threads=1, attempt=0):
+def crash_once(marker, spec_json, base_dir, indices, threads=1, attempt=0):
     """``run_chunk``, except that the first call holding sample 4 kills its process
-    (``os._exit``, as a segfault or the OOM killer would), leaving a marker file."""
-    marker = Path(os.environ["ICUB_SWEEP_CRASH_MARKER"])
+    (``os._exit``, as a segfault or the OOM killer would), leaving the file ``marker``."""
+    marker = Path(marker)
     if 4 in indices and not marker.exists():
         marker.write_text("crashed")
         os._exit(1)
@@ -254,12 +255,12 @@ def fail_always(spec_json, base_dir, indices, threads=1, attempt=0):
     return _sweep.run_chunk(spec_json, base_dir, indices, threads, attempt)
 
 
-def test_a_dead_worker_loses_only_its_chunk_which_is_retried(tmp_path, monkeypatch, serial):
+def test_a_dead_worker_loses_only_its_chunk_which_is_retried(tmp_path, serial):
     marker = tmp_path / "crashed"
-    monkeypatch.setenv("ICUB_SWEEP_CRASH_MARKER", str(marker))
     seen = []
+    crash = functools.partial(crash_once, str(marker))
     with spawn_pool(2) as pool:
-        t = iw.sweep(SPEC, pool, chunk_size=2, table=False, _chunk_fn=crash_once, progress=lambda d, n: seen.append((d, n)))
+        t = iw.sweep(SPEC, pool, chunk_size=2, table=False, _chunk_fn=crash, progress=lambda d, n: seen.append((d, n)))
     assert marker.exists(), "the worker did die"
     assert_same(t, serial)
     assert seen[-1] == (N, N)
@@ -302,6 +303,17 @@ def test_same_results_on_a_dask_local_cluster(dask_client, serial):
     assert_same(iw.sweep(SPEC, ex, chunk_size=3, table=False), serial)
 
 
+def test_a_dead_dask_worker_loses_only_its_chunk(dask_client, tmp_path, serial):
+    # The worker process exits; its nanny starts a new one and the scheduler runs the
+    # chunk again (Dask's own retry, before iw.sweep's). The others are untouched.
+    marker = tmp_path / "crashed"
+    crash = functools.partial(crash_once, str(marker))
+    t = iw.sweep(SPEC, dask_client.get_executor(), chunk_size=2, table=False, _chunk_fn=crash)
+    assert marker.exists(), "the worker did die"
+    assert_same(t, serial)
+    dask_client.wait_for_workers(2, timeout=60)
+
+
 # --- The built-in robustness study --------------------------------------------------
 
 
@@ -335,3 +347,12 @@ def test_robustness_study_command(tmp_path):
     )
     ms = studies.mass_scale(t)
     assert np.all((ms > 0.8) & (ms < 1.2))
+
+
+def test_run_chunk_is_one_native_call_on_a_chunk(serial):
+    import json
+
+    cols = iw.run_chunk(json.dumps(SPEC), None, [3, 1], 1, 0)
+    assert list(cols) == COLUMNS
+    assert cols["index"] == [3, 1]
+    assert cols["rms_error_rad"] == [serial["rms_error_rad"][3], serial["rms_error_rad"][1]]
