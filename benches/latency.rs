@@ -31,6 +31,7 @@ pub const CASES: &[(&str, &str)] = &[
     ("lqr (observer + integral LQR)", "static_walk_lqr"),
     ("second_order_pd (report 8.2)", "fast_static_pd"),
     ("computed_torque (joint PD + ID)", "walk_pd"),
+    ("repetitive PD (adjoint RC on the 2nd-order PD)", "human_icub_rc"),
 ];
 
 /// Wraps a controller and records the duration of every control step (ns).
