@@ -10,7 +10,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 
 use icub_sim::scenario::Scenario;
-use icub_sim::sweep::{BUILTIN, SampleResult, SampleSpec, SweepError, SweepSpec, csv_header, run_sample};
+use icub_sim::sweep::{BUILTIN, SampleResult, SweepError, SweepSpec, csv_header, run_sample};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -40,25 +40,6 @@ fn check_indices(spec: &SweepSpec, n: usize, indices: &[usize]) -> PyResult<()> 
     }
 }
 
-/// A row for a sample that has no run: `outcome` (`error`, `lost`) and `message`.
-fn empty_row(sample: SampleSpec, outcome: &str, message: String) -> SampleResult {
-    SampleResult {
-        sample,
-        outcome: outcome.into(),
-        message,
-        steps: 0,
-        duration_s: 0.0,
-        distance_m: 0.0,
-        rms_error_rad: f64::NAN,
-        rms_error_per_joint_rad: [f64::NAN; 6],
-        max_error_rad: f64::NAN,
-        peak_torque_ratio: f64::NAN,
-        saturated_samples: 0,
-        min_balance_margin_m: None,
-        last_period_rms_rad: None,
-    }
-}
-
 fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
     if let Some(s) = p.downcast_ref::<&str>() {
         (*s).to_string()
@@ -71,8 +52,9 @@ fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
 
 /// One sample; a panic inside the simulator becomes an `error` row, never a Python exception.
 fn run_one(spec: &SweepSpec, base: &Scenario, dir: Option<&Path>, index: usize) -> SampleResult {
-    catch_unwind(AssertUnwindSafe(|| run_sample(spec, base, dir, index)))
-        .unwrap_or_else(|p| empty_row(spec.sample(index), "error", format!("panic: {}", panic_text(p.as_ref()))))
+    catch_unwind(AssertUnwindSafe(|| run_sample(spec, base, dir, index))).unwrap_or_else(|p| {
+        SampleResult::without_run(spec.sample(index), "error", format!("panic: {}", panic_text(p.as_ref())))
+    })
 }
 
 fn json_to_py<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>> {
@@ -212,7 +194,7 @@ pub fn sweep_lost_rows<'py>(
     let n = spec.validate().map_err(|e| sweep_error(py, &e))?;
     check_indices(&spec, n, &indices)?;
     let rows: Vec<SampleResult> =
-        indices.iter().map(|&i| empty_row(spec.sample(i), "lost", message.to_string())).collect();
+        indices.iter().map(|&i| SampleResult::without_run(spec.sample(i), "lost", message.to_string())).collect();
     columns(py, &spec, &rows)
 }
 

@@ -125,6 +125,25 @@ pub struct SampleResult {
 }
 
 impl SampleResult {
+    /// The row of a sample that has no run (`outcome` e.g. `error`, `lost`): NaN metrics.
+    pub fn without_run(sample: SampleSpec, outcome: &str, message: String) -> SampleResult {
+        SampleResult {
+            sample,
+            outcome: outcome.into(),
+            message,
+            steps: 0,
+            duration_s: 0.0,
+            distance_m: 0.0,
+            rms_error_rad: f64::NAN,
+            rms_error_per_joint_rad: [f64::NAN; 6],
+            max_error_rad: f64::NAN,
+            peak_torque_ratio: f64::NAN,
+            saturated_samples: 0,
+            min_balance_margin_m: None,
+            last_period_rms_rad: None,
+        }
+    }
+
     pub fn succeeded(&self) -> bool {
         self.outcome == "completed"
     }
@@ -339,21 +358,7 @@ pub fn run_sample(spec: &SweepSpec, base: &Scenario, base_dir: Option<&Path>, in
     };
     match result {
         Ok(r) => metrics(sample, &r),
-        Err(e) => SampleResult {
-            sample,
-            outcome: "error".into(),
-            message: e.to_string(),
-            steps: 0,
-            duration_s: 0.0,
-            distance_m: 0.0,
-            rms_error_rad: f64::NAN,
-            rms_error_per_joint_rad: [f64::NAN; 6],
-            max_error_rad: f64::NAN,
-            peak_torque_ratio: f64::NAN,
-            saturated_samples: 0,
-            min_balance_margin_m: None,
-            last_period_rms_rad: None,
-        },
+        Err(e) => SampleResult::without_run(sample, "error", e.to_string()),
     }
 }
 
