@@ -66,3 +66,16 @@ pub(crate) fn positive_scalar(arg: &'static str, v: f64) -> Result<()> {
     }
     Ok(())
 }
+
+/// Whether this x86-64 CPU has AVX2 and FMA, for the kernels built twice
+/// (portable and `#[target_feature(enable = "avx2,fma")]`); always false elsewhere.
+pub(crate) fn avx2_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}

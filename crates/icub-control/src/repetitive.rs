@@ -398,7 +398,7 @@ impl AdjointRc {
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        if crate::check::avx2_fma() {
             // SAFETY: the CPU supports the features `dot_avx2_fma` is compiled for (checked just above).
             return unsafe { dot_avx2_fma(a, b) };
         }

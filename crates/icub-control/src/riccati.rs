@@ -393,7 +393,7 @@ fn gauss_jordan(
     stride: usize,
 ) -> bool {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+    if crate::check::avx2_fma() {
         // SAFETY: the CPU supports the features the function is compiled for.
         return unsafe { gauss_jordan_avx2(aug, pivot_row, mult, n, width, stride) };
     }

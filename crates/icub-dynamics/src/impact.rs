@@ -21,7 +21,7 @@
 //! `α6' = α1 + π`, pelvis and trunk unchanged, which in joint angles is the
 //! linear involution [`relabel`].
 
-use nalgebra::{Matrix2, Matrix2x6, SMatrix, SVector, Vector2, Vector6};
+use nalgebra::{Matrix2, Matrix2x6, Matrix6, SMatrix, SVector, Vector2, Vector6};
 
 use crate::error::{DynamicsError, Result};
 use crate::model::Model;
@@ -81,6 +81,11 @@ impl ImpactInfo {
 /// `θ4' = θ4`, `θ5' = θ3`, `θ6' = θ2`. Linear, and its own inverse.
 pub fn relabel(q: &Vector6<f64>) -> Vector6<f64> {
     Vector6::new(q[0] + q[1] + q[2] - q[4] - q[5], q[5], q[4], q[3], q[2], q[1])
+}
+
+/// [`relabel`] as a matrix, `relabel(q) = R q`, for maps of joint-indexed states.
+pub fn relabel_matrix() -> Matrix6<f64> {
+    Matrix6::from_fn(|i, j| relabel(&Vector6::from_fn(|k, _| f64::from(u8::from(k == j))))[i])
 }
 
 impl Model {

@@ -40,7 +40,7 @@ pub mod planar_tree;
 pub mod trig;
 
 pub use error::{DynamicsError, ParamError, ParamResult, Result};
-pub use impact::{ImpactInfo, ImpactValidity, relabel};
+pub use impact::{ImpactInfo, ImpactValidity, relabel, relabel_matrix};
 pub use linearize::Linearization;
 pub use model::{Energy, Model, Posture};
 pub use params::{JOINT_NAMES, NJ, Params};

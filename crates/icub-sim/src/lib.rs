@@ -21,6 +21,7 @@ pub mod reference;
 pub mod scenario;
 pub mod signal;
 pub mod sim;
+pub mod strict;
 pub mod summary;
 pub mod sweep;
 pub mod tracking;

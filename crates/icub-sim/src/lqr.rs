@@ -14,7 +14,7 @@
 
 use icub_control::{IntegralLqrController, IntegralWeights, c2d, integral_lqr, nalgebra::DMatrix, reduced_observer};
 use icub_dynamics::nalgebra::{Matrix6, Vector6};
-use icub_dynamics::{Model, relabel};
+use icub_dynamics::{Model, relabel_matrix};
 use serde::{Deserialize, Serialize};
 
 use crate::controller::{Controller, Measurement};
@@ -115,11 +115,7 @@ impl LqrController {
             inner = inner.with_prefilter(&Vector6::from(p.prefilter_tau_s), dt_s)?;
         }
         inner.set_operating_point(&q0);
-        let relabel_map = Matrix6::from_fn(|i, j| {
-            let mut e = Vector6::zeros();
-            e[j] = 1.0;
-            relabel(&e)[i]
-        });
+        let relabel_map = relabel_matrix();
         Ok(LqrController {
             model: model.clone(),
             inner,

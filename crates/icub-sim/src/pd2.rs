@@ -184,7 +184,6 @@ pub struct SecondOrderPd {
     just_impacted: bool,
     /// The reduced-order observer (`velocity = "observer"`): state `z`, `F`, `E`, `H`, `K`.
     observer: Option<Observer6>,
-    relabel_map: Matrix6<f64>,
 }
 
 impl SecondOrderPd {
@@ -239,11 +238,6 @@ impl SecondOrderPd {
             _ => Matrix6::identity(),
         };
         let alpha = if p.velocity_filter_tau_s > 0.0 { (-dt_s / p.velocity_filter_tau_s).exp() } else { 0.0 };
-        let relabel_map = Matrix6::from_fn(|i, j| {
-            let mut e = Vector6::zeros();
-            e[j] = 1.0;
-            relabel(&e)[i]
-        });
         Ok(SecondOrderPd {
             model: model.clone(),
             design,
@@ -262,7 +256,6 @@ impl SecondOrderPd {
             pending: (Vector6::zeros(), Vector6::zeros()),
             just_impacted: false,
             observer,
-            relabel_map,
         })
     }
 
@@ -356,7 +349,7 @@ impl Controller for SecondOrderPd {
         };
         let v_after = match self.model.impact(&before.q, &v_before) {
             Ok((_, v_after, _)) => v_after,
-            Err(_) => self.relabel_map * v_before,
+            Err(_) => relabel(&v_before),
         };
         self.v = v_after;
         self.prev_q = Some(after.q);

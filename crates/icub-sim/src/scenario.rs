@@ -185,24 +185,14 @@ pub enum ScenarioError {
 impl Scenario {
     /// Parses TOML; `source_name` (a path or built-in name) appears in errors.
     pub fn from_toml_str(text: &str, source_name: &str) -> Result<Scenario, ScenarioError> {
-        let err = |message: String| ScenarioError::Parse { source_name: source_name.to_string(), message };
-        let de = toml::Deserializer::parse(text).map_err(|e| err(e.to_string()))?;
-        serde_path_to_error::deserialize(de).map_err(|e| {
-            let path = e.path().to_string();
-            err(format!("at `{path}`: {}", e.into_inner()))
-        })
+        crate::strict::from_toml(text)
+            .map_err(|message| ScenarioError::Parse { source_name: source_name.to_string(), message })
     }
 
     /// Parses the same layout from JSON (e.g. a Python dict); `source_name` appears in errors.
     pub fn from_json_str(text: &str, source_name: &str) -> Result<Scenario, ScenarioError> {
-        let mut de = serde_json::Deserializer::from_str(text);
-        serde_path_to_error::deserialize(&mut de).map_err(|e| {
-            let path = e.path().to_string();
-            ScenarioError::Parse {
-                source_name: source_name.to_string(),
-                message: format!("at `{path}`: {}", e.into_inner()),
-            }
-        })
+        crate::strict::from_json(text)
+            .map_err(|message| ScenarioError::Parse { source_name: source_name.to_string(), message })
     }
 
     /// A built-in scenario by name.

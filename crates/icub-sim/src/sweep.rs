@@ -159,20 +159,11 @@ pub fn splitmix64(x: u64) -> u64 {
 
 impl SweepSpec {
     pub fn from_toml_str(text: &str, source_name: &str) -> Result<SweepSpec, SweepError> {
-        let err = |message: String| SweepError::Parse { source_name: source_name.into(), message };
-        let de = toml::Deserializer::parse(text).map_err(|e| err(e.to_string()))?;
-        serde_path_to_error::deserialize(de).map_err(|e| {
-            let path = e.path().to_string();
-            err(format!("at `{path}`: {}", e.into_inner()))
-        })
+        crate::strict::from_toml(text).map_err(|message| SweepError::Parse { source_name: source_name.into(), message })
     }
 
     pub fn from_json_str(text: &str, source_name: &str) -> Result<SweepSpec, SweepError> {
-        let mut de = serde_json::Deserializer::from_str(text);
-        serde_path_to_error::deserialize(&mut de).map_err(|e| {
-            let path = e.path().to_string();
-            SweepError::Parse { source_name: source_name.into(), message: format!("at `{path}`: {}", e.into_inner()) }
-        })
+        crate::strict::from_json(text).map_err(|message| SweepError::Parse { source_name: source_name.into(), message })
     }
 
     /// A built-in study by name ([`BUILTIN`]).
@@ -280,13 +271,7 @@ impl SweepSpec {
             set_path(&mut v, k, val.clone()).map_err(|m| bad_field(base, m))?;
         }
         set_path(&mut v, "name", Value::from(format!("{}#{}", base.name, index))).map_err(|m| bad_field(base, m))?;
-        let source = format!("{} sample {index}", self.name);
-        let text = v.to_string();
-        let mut de = serde_json::Deserializer::from_str(&text);
-        let s: Scenario = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-            let path = e.path().to_string();
-            ScenarioError::Parse { source_name: source, message: format!("at `{path}`: {}", e.into_inner()) }
-        })?;
+        let s = Scenario::from_json_str(&v.to_string(), &format!("{} sample {index}", self.name))?;
         Ok((sample, s))
     }
 

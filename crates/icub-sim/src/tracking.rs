@@ -102,7 +102,8 @@ impl TrackingStats {
             complete,
         });
         if complete {
-            self.last_complete = std::mem::take(&mut self.current);
+            // Keep both buffers' capacity: no allocation per period.
+            std::mem::swap(&mut self.last_complete, &mut self.current);
         }
         self.current.clear();
         self.current_sq = Vector6::zeros();
