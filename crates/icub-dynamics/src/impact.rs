@@ -168,9 +168,9 @@ impl Model {
         let ad = tree.abs_rates(qd);
         // d/dt (J_S q̇) = J_S q̈ + Σ_j ȧ_j² (−G_j e(a_j) − m_j d_j e_perp(a_j)).
         let mut centripetal = Vector2::zeros();
-        for (j, l) in tree.links().iter().enumerate() {
+        for j in 0..tree.links().len() {
             let g_j = tree.mass_moment_coefficient(j);
-            let md = l.mass_kg * l.com_perp_m;
+            let md = tree.mass_moment_perp_coefficient(j);
             let (s, c) = (tr.sin[j], tr.cos[j]);
             centripetal -= ad[j] * ad[j] * (g_j * Vector2::new(s, c) + md * Vector2::new(c, -s));
         }

@@ -13,7 +13,7 @@ use nalgebra::{Matrix2x6, Matrix6, RowVector6, Vector2, Vector6};
 
 use crate::error::{DynamicsError, ParamResult, Result};
 use crate::params::{NJ, Params};
-use crate::planar_tree::{Link, PlanarTree, Trig};
+use crate::planar_tree::{Attach, Link, PlanarTree, Trig};
 
 /// Link indices (0-based) of the six dynamic links.
 pub mod link {
@@ -385,6 +385,7 @@ fn lumped_links(p: &Params) -> [Link; NJ] {
     let (sh, th, pe, tk) = (&p.shank, &p.thigh, &p.pelvis, &p.trunk);
     let base = Link {
         parent: None,
+        attach: Attach::DistalEnd,
         angle_parent: None,
         sign: 1.0,
         offset_rad: 0.0,
@@ -435,6 +436,7 @@ fn lumped_links(p: &Params) -> [Link; NJ] {
     // α5 = α3 + π − θ5: measured from the pelvis, attached at the hip (distal end of the stance thigh).
     let swing_thigh = Link {
         parent: Some(link::STANCE_THIGH),
+        attach: Attach::DistalEnd,
         angle_parent: Some(link::PELVIS),
         sign: -1.0,
         offset_rad: PI,

@@ -17,7 +17,7 @@
 
 use nalgebra::{SMatrix, SVector, Vector2};
 
-use crate::planar_tree::Link;
+use crate::planar_tree::{Attach, Link};
 
 #[inline]
 fn perp(r: Vector2<f64>) -> Vector2<f64> {
@@ -57,7 +57,11 @@ pub fn inverse_dynamics<const N: usize>(
         w[k] = wr + l.sign * qd[k];
         wd[k] = wdr + l.sign * qdd[k];
         if let Some(p) = l.parent {
-            let r = links[p].length_m * Vector2::new(a[p].sin(), a[p].cos());
+            let (along, across) = match l.attach {
+                Attach::DistalEnd => (links[p].length_m, 0.0),
+                Attach::At { along_m, perp_m } => (along_m, perp_m),
+            };
+            let r = along * Vector2::new(a[p].sin(), a[p].cos()) + across * Vector2::new(a[p].cos(), -a[p].sin());
             p0[k] = p0[p] + r;
             acc0[k] = acc0[p] + wd[p] * perp(r) - w[p] * w[p] * r;
         }

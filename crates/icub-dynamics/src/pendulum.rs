@@ -11,12 +11,13 @@ use std::f64::consts::PI;
 
 use nalgebra::Vector3;
 
-use crate::planar_tree::{Link, PlanarTree};
+use crate::planar_tree::{Attach, Link, PlanarTree};
 
 /// Builds the pendulum as a planar tree with the tip mass lumped into rod 3.
 pub fn triple_rod_pendulum(m_kg: f64, l_m: f64, tip_mass_kg: f64, gravity_m_s2: f64) -> PlanarTree<3> {
     let rod = |parent: Option<usize>| Link {
         parent,
+        attach: Attach::DistalEnd,
         angle_parent: parent,
         sign: 1.0,
         offset_rad: if parent.is_none() { PI } else { 0.0 },

@@ -17,11 +17,20 @@
 //! `a = T q + a0`, so `M = Tᵀ M_a T`, `B = Tᵀ C_a T`, `g = Tᵀ g_a` and the
 //! joint torques are the generalised forces (report eq. 1 and 110).
 //!
-//! Geometry (SPEC section 2): a link with absolute angle `a` points from its
+//! Geometry (SPEC sections 2 and 2b): a link with absolute angle `a` points from its
 //! proximal joint along `e(a) = (sin a, cos a)`; `e_perp(a) = de/da = (cos a, -sin a)`.
-//! Link `k` starts at the distal end of its kinematic parent (or at the
-//! origin), its CoM sits at `c_k e(a_k) + d_k e_perp(a_k)` from its proximal
-//! joint, and its distal end at `L_k e(a_k)`.
+//! Link `k` starts at a point fixed in its kinematic parent `p`,
+//! `ℓ_k e(a_p) + π_k e_perp(a_p)` from the parent's proximal joint (the
+//! parent's distal end `L_p e(a_p)` for every sagittal link; off the axis for
+//! the lateral pelvis, which carries the swing hip and the torso roll axis at
+//! different points), or at the origin. Its CoM sits at
+//! `c_k e(a_k) + d_k e_perp(a_k)` from its proximal joint, and its distal end
+//! at `L_k e(a_k)`.
+//!
+//! With offsets `(ℓ, π)` from ancestor `j` toward link `k` and `(ℓ', π')`
+//! from `i`, the velocity product is
+//! `(ℓℓ' + ππ') cos(a_i − a_j) + (ℓ'π − π'ℓ) sin(a_i − a_j)`, so perpendicular
+//! offsets only add to `Q`: the form of `T` above holds for every such tree.
 
 use nalgebra::{SMatrix, SVector, Vector2};
 
@@ -51,11 +60,23 @@ pub fn e_perp(a: f64) -> Vector2<f64> {
     Vector2::new(a.cos(), -a.sin())
 }
 
+/// Where a link's proximal joint sits on its kinematic parent.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Attach {
+    /// At the parent's distal end, `L_p e(a_p)` from the parent's proximal joint.
+    #[default]
+    DistalEnd,
+    /// At `along_m e(a_p) + perp_m e_perp(a_p)` from the parent's proximal joint (m).
+    At { along_m: f64, perp_m: f64 },
+}
+
 /// One rigid link of a planar tree, in SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Link {
-    /// Link whose distal end is this link's proximal joint; `None` for a link pinned at the origin.
+    /// Link that carries this link's proximal joint; `None` for a link pinned at the origin.
     pub parent: Option<usize>,
+    /// Where on the parent the proximal joint sits (ignored without a parent).
+    pub attach: Attach,
     /// Link whose absolute angle this link's joint angle is measured from; `None` for the ground.
     pub angle_parent: Option<usize>,
     /// `a_k = a_{angle_parent} + sign * q_k + offset_rad`.
@@ -145,6 +166,10 @@ pub struct PlanarTree<const N: usize> {
     gravity_m_s2: f64,
     /// `ancestors[k][j]`: link `j` lies on the chain from the origin to link `k`'s proximal joint.
     ancestors: [[bool; N]; N],
+    /// `reach[k][j] = (ℓ, π)`: for an ancestor `j` of `k`, the offset (m, in `j`'s
+    /// `(e, e_perp)` frame) from `j`'s proximal joint to the proximal joint of
+    /// its child on the chain toward `k`; zero otherwise.
+    reach: [[(f64, f64); N]; N],
 }
 
 impl<const N: usize> PlanarTree<N> {
@@ -152,11 +177,17 @@ impl<const N: usize> PlanarTree<N> {
     /// children (`parent < k`, `angle_parent < k`); the caller validates physical values.
     pub fn new(links: [Link; N], gravity_m_s2: f64) -> Self {
         let mut ancestors = [[false; N]; N];
+        let mut reach = [[(0.0, 0.0); N]; N];
         for k in 0..N {
             if let Some(p) = links[k].parent {
                 assert!(p < k, "planar tree: parent {p} of link {k} must precede it");
                 ancestors[k] = ancestors[p];
                 ancestors[k][p] = true;
+                reach[k] = reach[p];
+                reach[k][p] = match links[k].attach {
+                    Attach::DistalEnd => (links[p].length_m, 0.0),
+                    Attach::At { along_m, perp_m } => (along_m, perp_m),
+                };
             }
         }
         let mut t = SMatrix::<f64, N, N>::zeros();
@@ -172,7 +203,10 @@ impl<const N: usize> PlanarTree<N> {
             a0[k] += links[k].offset_rad;
         }
 
-        // P, Q from the link velocities v_k = Σ_{j anc k} L_j ȧ_j e_perp(a_j) + ȧ_k (c_k e_perp - d_k e).
+        // P, Q from the link velocities
+        // v_k = Σ_{j anc k} ȧ_j (ℓ_jk e_perp(a_j) − π_jk e(a_j)) + ȧ_k (c_k e_perp(a_k) − d_k e(a_k)):
+        // each pair of terms (ℓ, π) on a_i and (ℓ', π') on a_j adds
+        // m (ℓℓ' + ππ') to P_ij and m (ℓπ' − πℓ') to Q_ij.
         let mut p = SMatrix::<f64, N, N>::zeros();
         let mut q = SMatrix::<f64, N, N>::zeros();
         for (k, lk) in links.iter().enumerate() {
@@ -182,17 +216,19 @@ impl<const N: usize> PlanarTree<N> {
                 if !ancestors[k][i] {
                     continue;
                 }
-                let li = links[i].length_m;
+                let (li, pi) = reach[k][i];
                 for j in 0..N {
                     if ancestors[k][j] {
-                        p[(i, j)] += m * li * links[j].length_m;
+                        let (lj, pj) = reach[k][j];
+                        p[(i, j)] += m * (li * lj + pi * pj);
+                        q[(i, j)] += m * (li * pj - pi * lj);
                     }
                 }
-                // e_perp(a_i) . (c e_perp(a_k) - d e(a_k)) = c cos(a_i - a_k) + d sin(a_i - a_k)
-                p[(i, k)] += m * li * lk.com_along_m;
-                p[(k, i)] += m * li * lk.com_along_m;
-                q[(i, k)] += m * li * lk.com_perp_m;
-                q[(k, i)] -= m * li * lk.com_perp_m;
+                let (c, d) = (lk.com_along_m, lk.com_perp_m);
+                p[(i, k)] += m * (li * c + pi * d);
+                p[(k, i)] += m * (li * c + pi * d);
+                q[(i, k)] += m * (li * d - pi * c);
+                q[(k, i)] -= m * (li * d - pi * c);
             }
         }
 
@@ -203,7 +239,9 @@ impl<const N: usize> PlanarTree<N> {
             grav_sin[k] -= lk.mass_kg * lk.com_perp_m;
             for j in 0..N {
                 if ancestors[k][j] {
-                    grav_cos[j] += lk.mass_kg * links[j].length_m;
+                    let (l, pp) = reach[k][j];
+                    grav_cos[j] += lk.mass_kg * l;
+                    grav_sin[j] -= lk.mass_kg * pp;
                 }
             }
         }
@@ -235,6 +273,7 @@ impl<const N: usize> PlanarTree<N> {
             grav_sin,
             gravity_m_s2,
             ancestors,
+            reach,
         }
     }
 
@@ -257,10 +296,16 @@ impl<const N: usize> PlanarTree<N> {
     pub fn total_mass_kg(&self) -> f64 {
         self.links.iter().map(|l| l.mass_kg).sum()
     }
-    /// `G_j = m_j c_j + L_j Σ_{k distal of j} m_k` (kg m): the along-axis part of
+    /// `G_j = m_j c_j + Σ_{k distal of j} m_k ℓ_jk` (kg m): the along-axis part of
     /// link `j`'s contribution to the mass moment `Σ m_k c_k` and to the potential.
     pub fn mass_moment_coefficient(&self, j: usize) -> f64 {
         self.grav_cos[j]
+    }
+
+    /// `H_j = m_j d_j + Σ_{k distal of j} m_k π_jk` (kg m): the perpendicular part,
+    /// so that `Σ m_k p_k = Σ_j (G_j e(a_j) + H_j e_perp(a_j))`.
+    pub fn mass_moment_perp_coefficient(&self, j: usize) -> f64 {
+        -self.grav_sin[j]
     }
 
     /// Whether `M_a,ij` can be nonzero: `P_ij` or `Q_ij` is.
@@ -508,7 +553,8 @@ impl<const N: usize> PlanarTree<N> {
         let mut pts = [Vector2::zeros(); N];
         for k in 0..N {
             if let Some(p) = self.links[k].parent {
-                pts[k] = pts[p] + self.links[p].length_m * Vector2::new(tr.sin[p], tr.cos[p]);
+                let (l, d) = self.reach[k][p];
+                pts[k] = pts[p] + l * Vector2::new(tr.sin[p], tr.cos[p]) + d * Vector2::new(tr.cos[p], -tr.sin[p]);
             }
         }
         pts
@@ -519,7 +565,8 @@ impl<const N: usize> PlanarTree<N> {
         let mut x = self.links[k].length_m * Vector2::new(tr.sin[k], tr.cos[k]);
         for j in 0..N {
             if self.ancestors[k][j] {
-                x += self.links[j].length_m * Vector2::new(tr.sin[j], tr.cos[j]);
+                let (l, d) = self.reach[k][j];
+                x += l * Vector2::new(tr.sin[j], tr.cos[j]) + d * Vector2::new(tr.cos[j], -tr.sin[j]);
             }
         }
         x
@@ -558,8 +605,11 @@ impl<const N: usize> PlanarTree<N> {
     pub fn distal_jacobian(&self, tr: &Trig<N>, k: usize) -> SMatrix<f64, 2, N> {
         let mut jac_abs = SMatrix::<f64, 2, N>::zeros();
         for j in 0..N {
+            let (l, d) = if j == k { (self.links[k].length_m, 0.0) } else { self.reach[k][j] };
             if j == k || self.ancestors[k][j] {
-                jac_abs.set_column(j, &(self.links[j].length_m * Vector2::new(tr.cos[j], -tr.sin[j])));
+                // d/da of l e(a) + d e_perp(a) = l e_perp(a) − d e(a)
+                let col = l * Vector2::new(tr.cos[j], -tr.sin[j]) - d * Vector2::new(tr.sin[j], tr.cos[j]);
+                jac_abs.set_column(j, &col);
             }
         }
         jac_abs * self.t
