@@ -1,4 +1,5 @@
-//! Closed-form planar dynamics of the iCub humanoid walking in the sagittal plane.
+//! Closed-form planar dynamics of the iCub humanoid walking: the sagittal
+//! model ([`Model`]) and the frontal-plane model ([`LateralModel`]) on one planar-tree core.
 //!
 //! After Dodd, Owens, Zhang, Huq, *iCub robot modelling and control of its
 //! biped locomotion*, University of Sheffield ACSE Research Report 1007
@@ -30,6 +31,8 @@
 
 pub mod error;
 pub mod impact;
+pub mod lateral;
+pub mod lateral_params;
 mod ldlt;
 pub mod linearize;
 pub mod model;
@@ -41,6 +44,8 @@ pub mod trig;
 
 pub use error::{DynamicsError, ParamError, ParamResult, Result};
 pub use impact::{ImpactInfo, ImpactValidity, relabel, relabel_matrix};
+pub use lateral::{LateralLinearization, LateralModel, LateralPosture, lateral_relabel};
+pub use lateral_params::{LATERAL_JOINT_NAMES, LateralParams, NL};
 pub use linearize::Linearization;
 pub use model::{Energy, Model, Posture};
 pub use params::{JOINT_NAMES, NJ, Params};

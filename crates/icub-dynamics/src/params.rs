@@ -327,7 +327,7 @@ impl Params {
 }
 
 /// A parse error whose message starts with the key path (when known).
-fn parse_error(format: &'static str, path: &str, message: String) -> ParamError {
+pub(crate) fn parse_error(format: &'static str, path: &str, message: String) -> ParamError {
     let message = if path.is_empty() || path == "." { message } else { format!("at `{path}`: {message}") };
     ParamError::Parse { format, message }
 }
@@ -338,7 +338,7 @@ pub const ICUB_ARMATURE_KGM2: [f64; NJ] = [0.1367, 0.1367, 0.3045, 0.0, 0.3045, 
 
 /// Collects the first invalid field.
 #[derive(Default)]
-struct Checker {
+pub(crate) struct Checker {
     err: Option<ParamError>,
 }
 
@@ -348,24 +348,24 @@ impl Checker {
             self.err = Some(e);
         }
     }
-    fn finite(&mut self, field: &str, v: f64) -> bool {
+    pub(crate) fn finite(&mut self, field: &str, v: f64) -> bool {
         if !v.is_finite() {
             self.set(ParamError::NotFinite { field: field.to_string(), value: v });
             return false;
         }
         true
     }
-    fn positive(&mut self, field: &str, v: f64) {
+    pub(crate) fn positive(&mut self, field: &str, v: f64) {
         if self.finite(field, v) && v <= 0.0 {
             self.set(ParamError::OutOfRange { field: field.to_string(), value: v, expected: "> 0" });
         }
     }
-    fn non_negative(&mut self, field: &str, v: f64) {
+    pub(crate) fn non_negative(&mut self, field: &str, v: f64) {
         if self.finite(field, v) && v < 0.0 {
             self.set(ParamError::OutOfRange { field: field.to_string(), value: v, expected: ">= 0" });
         }
     }
-    fn done(self) -> ParamResult<()> {
+    pub(crate) fn done(self) -> ParamResult<()> {
         self.err.map_or(Ok(()), Err)
     }
 }
