@@ -10,7 +10,7 @@
 //!
 //! Outputs: fresh, writeable, C-ordered float64 ndarrays.
 
-use icub_dynamics::nalgebra::{Matrix6, SMatrix, Vector2, Vector6};
+use icub_dynamics::nalgebra::{Matrix6, SMatrix, SVector, Vector2, Vector6};
 use numpy::prelude::*;
 use numpy::{PyArray1, PyArray2, PyArrayDyn, PyUntypedArray};
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
@@ -144,12 +144,17 @@ fn float_sequence<const N: usize>(obj: &Bound<'_, PyAny>) -> Option<[f64; N]> {
 }
 
 /// A `(6,)` argument as a `Vector6` (finite entries).
+pub fn vec6(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vector6<f64>> {
+    vecn::<6>(obj, name)
+}
+
+/// A `(N,)` argument as an `SVector` (finite entries).
 ///
 /// Reads the array in place rather than through the numpy crate's borrow tracking,
 /// which would double the per-argument cost; the values are copied at once.
-pub fn vec6(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vector6<f64>> {
-    let mut out = Vector6::zeros();
-    if let Some(v) = float_sequence::<6>(obj) {
+pub fn vecn<const N: usize>(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<SVector<f64, N>> {
+    let mut out = SVector::<f64, N>::zeros();
+    if let Some(v) = float_sequence::<N>(obj) {
         out.copy_from_slice(&v);
         check_finite(name, out.as_slice(), |i| format!("[{i}]"))?;
         return Ok(out);
@@ -157,18 +162,23 @@ pub fn vec6(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vector6<f64>> {
     // Fast path: a 1-D float64 ndarray. Otherwise convert (or explain why not).
     let converted;
     let a = match obj.cast::<PyArray1<f64>>() {
-        Ok(a) if a.len() == 6 => a,
+        Ok(a) if a.len() == N => a,
         Ok(a) => {
-            return Err(bad_array(format!("{name}: expected shape (6,), got ({},)", a.len())));
+            return Err(bad_array(format!("{name}: expected shape ({N},), got ({},)", a.len())));
         }
         Err(_) => {
-            converted = to_f64_array(obj, name, &[6])?;
-            converted.cast::<PyArray1<f64>>().map_err(|_| bad_array(format!("{name}: expected shape (6,)")))?
+            converted = to_f64_array(obj, name, &[N])?;
+            converted.cast::<PyArray1<f64>>().map_err(|_| bad_array(format!("{name}: expected shape ({N},)")))?
         }
     };
     copy_1d(a, out.as_mut_slice());
     check_finite(name, out.as_slice(), |i| format!("[{i}]"))?;
     Ok(out)
+}
+
+/// An `SVector` as a new `(N,)` float64 array.
+pub fn out_vecn<'py, const N: usize>(py: Python<'py>, v: &SVector<f64, N>) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_slice(py, v.as_slice())
 }
 
 /// A `Vector6` as a new `(6,)` float64 array.

@@ -21,6 +21,7 @@ mod control;
 mod conv;
 mod design;
 mod errors;
+mod lateral;
 mod sim;
 mod sweep;
 
@@ -308,5 +309,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sweep::register(m)?;
     control::register(m)?;
     design::register(m)?;
+    lateral::register(m)?;
     Ok(())
 }

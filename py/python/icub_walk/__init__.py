@@ -15,6 +15,11 @@ the stance ankle; ``q = [θ1..θ6]`` = stance ankle, stance knee, stance hip,
 trunk, swing hip, swing knee (``JOINT_NAMES``); knee flexion negative, hip
 flexion positive; ``q = 0`` is upright with the legs together.
 
+The frontal plane (SPEC section 2b): ``LateralModel()`` has the same method
+names over ``phi = [φ1..φ4]`` = stance ankle roll, stance hip roll, torso roll,
+swing hip roll (``LATERAL_JOINT_NAMES``); y lateral toward the swing leg, z up,
+origin at the stance ankle roll axis; ``phi = 0`` is upright, feet 0.1402 m apart.
+
 Control design (``icub-control``): ``c2d(A, B, dt) -> (Phi, Gamma)``
 (zero-order hold) and ``dlqr(A, B, Q, R) -> (K, S, E)`` (discrete LQR,
 python-control's meaning: ``u = -K x``, ``E`` the closed-loop eigenvalues).
@@ -51,6 +56,8 @@ from ._interop import closed_loop, to_statespace
 from ._mcap import read_mcap
 from ._native import (
     JOINT_NAMES,
+    LATERAL_JOINT_NAMES,
+    LateralModel,
     Model,
     RepetitiveController,
     __version__,
@@ -69,9 +76,11 @@ from ._sweep import builtin_sweeps, replay, run_chunk, sweep, sweep_spec
 
 __all__ = [
     "JOINT_NAMES",
+    "LATERAL_JOINT_NAMES",
     "ControlError",
     "DynamicsError",
     "IcubWalkError",
+    "LateralModel",
     "LogError",
     "Model",
     "ParameterError",

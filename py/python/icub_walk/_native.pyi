@@ -7,11 +7,13 @@ from typing import Any, Final, Optional, Union, final
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._types import Link
+from ._types import LateralLink, Link
 
 __all__ = [
     "__version__",
     "JOINT_NAMES",
+    "LATERAL_JOINT_NAMES",
+    "LateralModel",
     "Model",
     "RepetitiveController",
     "builtin_sweeps",
@@ -34,6 +36,7 @@ __all__ = [
 
 __version__: Final[str]
 JOINT_NAMES: Final[tuple[str, str, str, str, str, str]]
+LATERAL_JOINT_NAMES: Final[tuple[str, str, str, str]]
 
 @final
 class Model:
@@ -87,6 +90,56 @@ class Model:
         self, q0: ArrayLike
     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """(A (12, 12), B (12, 6)) about q0 (6,) at rest; x = (q - q0, qd), u = tau - g(q0)."""
+
+@final
+class LateralModel:
+    """The frontal-plane iCub in single support (SPEC 2b): four joints, SI units, radians."""
+
+    def __new__(cls) -> LateralModel: ...
+    @classmethod
+    def from_file(cls, path: Union[str, os.PathLike[str]]) -> LateralModel:
+        """Loads a ``.json`` or ``.toml`` lateral parameter file; raises ParameterError."""
+    @classmethod
+    def from_params(cls, params: Mapping[str, Any]) -> LateralModel:
+        """Builds a model from a dict laid out like ``LateralModel.params``."""
+    @property
+    def params(self) -> dict[str, Any]:
+        """The validated parameters (JSON layout; SI units, radians)."""
+    @property
+    def links(self) -> list[LateralLink]:
+        """The four lumped links, in coordinate order."""
+    @property
+    def total_mass_kg(self) -> float:
+        """Four links plus the stance foot (kg)."""
+    def mass_matrix(self, phi: ArrayLike) -> NDArray[np.float64]:
+        """M(phi), (4, 4), kg m^2. phi: (4,), rad."""
+    def coriolis_matrix(self, phi: ArrayLike, phid: ArrayLike) -> NDArray[np.float64]:
+        """B(phi, phid), (4, 4), kg m^2/s."""
+    def gravity(self, phi: ArrayLike) -> NDArray[np.float64]:
+        """g(phi), (4,), N m."""
+    def forward_dynamics(
+        self, phi: ArrayLike, phid: ArrayLike, tau: ArrayLike
+    ) -> NDArray[np.float64]:
+        """phidd, (4,), rad/s^2."""
+    def inverse_dynamics(
+        self, phi: ArrayLike, phid: ArrayLike, phidd: ArrayLike
+    ) -> NDArray[np.float64]:
+        """tau, (4,), N m."""
+    def energy(self, phi: ArrayLike, phid: ArrayLike) -> tuple[float, float]:
+        """(kinetic, potential), J."""
+    def com(self, phi: ArrayLike) -> NDArray[np.float64]:
+        """Whole-robot CoM [y, z], (2,), m."""
+    def swing_ankle(self, phi: ArrayLike) -> NDArray[np.float64]:
+        """Swing ankle [y, z], (2,), m."""
+    def joint_positions(self, phi: ArrayLike) -> NDArray[np.float64]:
+        """(5, 2), m: stance ankle, stance hip, swing hip, torso roll axis, swing ankle."""
+    def linearize(
+        self, phi0: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """(A (8, 8), B (8, 4)) about phi0 (4,) at rest."""
+    @staticmethod
+    def relabel(phi: ArrayLike) -> NDArray[np.float64]:
+        """Coordinates after the swing foot lands, (4,)."""
 
 def c2d(
     A: ArrayLike, B: ArrayLike, dt: float

@@ -18,3 +18,11 @@ class Link(TypedDict):
     angle_parent: Optional[int]
     sign: float
     offset_rad: float
+
+
+class LateralLink(Link):
+    """One lumped link of ``LateralModel.links``: a ``Link`` plus where its proximal
+    joint sits on the parent, ``[along, perp]`` (m) in the parent's frame, or None
+    for the parent's distal end."""
+
+    attach_m: Optional[tuple[float, float]]
