@@ -11,6 +11,7 @@ pub mod feasibility;
 pub mod gait;
 pub mod gait_search;
 pub mod integrator;
+pub mod lateral;
 pub mod log;
 pub mod lqr;
 pub mod pd2;
@@ -27,6 +28,8 @@ pub mod sweep;
 pub mod tracking;
 
 pub use controller::{Controller, JointPd, Measurement};
-pub use record::{ImpactEvent, MemoryRecorder, NullRecorder, Outcome, Recorder, Sample, Summary};
+pub use record::{
+    ImpactEvent, LateralSample, LateralSummary, MemoryRecorder, NullRecorder, Outcome, Recorder, Sample, Summary,
+};
 pub use reference::{GaitError, RefSample, Reference};
-pub use sim::{Integrator, SimError, SimOptions, simulate};
+pub use sim::{Companion, Integrator, SimError, SimOptions, simulate, simulate_with};

@@ -3,7 +3,7 @@
 //! [`Recorder`] receives them in that order; logs (MCAP, CSV) are recorders.
 
 use icub_dynamics::ImpactValidity;
-use icub_dynamics::nalgebra::{Vector2, Vector6};
+use icub_dynamics::nalgebra::{Vector2, Vector4, Vector6};
 
 /// The state of the run at one control instant. World quantities are in a
 /// fixed frame whose origin is the first stance ankle (x forward, z up).
@@ -69,10 +69,14 @@ pub enum Outcome {
     FootLifted { normal_n: f64 },
     /// A touchdown whose impulse pulls, slips, or leaves the rear foot on the ground.
     ImpactInvalid { validity: ImpactValidity },
-    /// The state became non-finite, or the mass matrix lost definiteness.
+    /// The state became non-finite or ran away (a joint angle or rate above
+    /// [`crate::sim::RUNAWAY_STATE`]), or the mass matrix lost definiteness.
     Diverged,
     /// The gait could not produce a reference (for example out of reach).
     ReferenceFailed { message: String },
+    /// The lateral plane of a two-plane run failed ([`crate::lateral`]): it
+    /// diverged or its reference could not be built.
+    LateralFailed { reason: String },
 }
 
 impl Outcome {
@@ -87,6 +91,7 @@ impl Outcome {
             Outcome::ImpactInvalid { .. } => "impact_invalid",
             Outcome::Diverged => "diverged",
             Outcome::ReferenceFailed { .. } => "reference_failed",
+            Outcome::LateralFailed { .. } => "lateral_failed",
         }
     }
 }
@@ -104,8 +109,9 @@ impl std::fmt::Display for Outcome {
                 write!(f, "stance foot lifted: normal force {normal_n:.2} N")
             }
             Outcome::ImpactInvalid { validity } => write!(f, "invalid impact: {validity:?}"),
-            Outcome::Diverged => write!(f, "diverged: non-finite state"),
+            Outcome::Diverged => write!(f, "diverged: non-finite or runaway state (|q|, |qd| above 1e6)"),
             Outcome::ReferenceFailed { message } => write!(f, "reference failed: {message}"),
+            Outcome::LateralFailed { reason } => write!(f, "lateral plane failed: {reason}"),
         }
     }
 }
@@ -137,12 +143,89 @@ pub struct Summary {
     pub distance_m: f64,
 }
 
+/// The lateral plane and the support at one control instant of a two-plane
+/// run ([`crate::lateral`]), recorded right after the sagittal [`Sample`] of
+/// the same instant. Lateral quantities are in the lateral stance-leg
+/// labelling (SPEC 2b); world `y` is fixed, from the first lateral stance
+/// ankle toward the first swing leg.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LateralSample {
+    pub t_s: f64,
+    /// Lateral relabellings so far (the lateral stance leg changes in mid double support).
+    pub step: usize,
+    /// Roll angles (rad) and rates (rad/s), reference, applied torque (N m).
+    pub phi: Vector4<f64>,
+    pub phid: Vector4<f64>,
+    pub phi_ref: Vector4<f64>,
+    pub phid_ref: Vector4<f64>,
+    pub tau: Vector4<f64>,
+    pub saturated: [bool; 4],
+    /// Whole-robot COM: x from the sagittal plane, y and z from the lateral one, world frame (m).
+    pub com_world_m: [f64; 3],
+    /// Both feet flat on the ground (the double support of the gait).
+    pub double_support: bool,
+    /// Static-balance margins (m, positive inside): the COM's distance to the edges of
+    /// the support polygon's projection on x and on y, and its signed distance to the
+    /// polygon itself (2-D).
+    pub margin_x_m: f64,
+    pub margin_y_m: f64,
+    pub margin_m: f64,
+    /// Swing-foot angles from level (rad), pitch (sagittal) and roll (lateral), and the
+    /// swing-ankle torques of their loops (N m).
+    pub foot_pitch_rad: f64,
+    pub foot_roll_rad: f64,
+    pub ankle_pitch_torque_nm: f64,
+    pub ankle_roll_torque_nm: f64,
+    /// The decoupling error: lateral leg length minus the sagittal vertical extent of
+    /// the stance and swing legs (m; the lateral model's legs are straight).
+    pub leg_shortening_m: [f64; 2],
+}
+
+/// Totals of the lateral plane of a two-plane run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LateralSummary {
+    /// `None` if the lateral plane ran to the end.
+    pub failure: Option<String>,
+    pub samples: usize,
+    pub relabellings: usize,
+    pub rms_error_rad: Vector4<f64>,
+    pub max_error_rad: Vector4<f64>,
+    /// Largest |commanded torque| per joint (N m) and the limits.
+    pub peak_torque_nm: Vector4<f64>,
+    pub torque_limit_nm: [Option<f64>; 4],
+    pub saturated_samples: [usize; 4],
+    /// Smallest margins over the run (m): x, y, 2-D, and the 2-D margin in single and in double support.
+    pub min_margin_x_m: f64,
+    pub min_margin_y_m: f64,
+    pub min_margin_m: f64,
+    pub min_margin_single_m: f64,
+    pub min_margin_double_m: f64,
+    /// Largest |swing foot angle from level| (rad) while the foot is off the ground, pitch and roll.
+    pub max_foot_pitch_rad: f64,
+    pub max_foot_roll_rad: f64,
+    /// Peak swing-ankle loop torques (N m), pitch and roll; the ankle limit.
+    pub peak_ankle_torque_nm: [f64; 2],
+    pub ankle_torque_limit_nm: Option<f64>,
+    /// Largest leg shortening (m), stance and swing ([`LateralSample::leg_shortening_m`]),
+    /// and the largest lateral COM shift it would cause (m).
+    pub max_leg_shortening_m: [f64; 2],
+    pub max_com_y_error_m: f64,
+}
+
 /// Receives a run's output as it is produced. Errors abort the run and are reported to the caller.
 pub trait Recorder {
     fn sample(&mut self, _s: &Sample) -> std::io::Result<()> {
         Ok(())
     }
     fn impact(&mut self, _e: &ImpactEvent) -> std::io::Result<()> {
+        Ok(())
+    }
+    /// The lateral plane of a two-plane run, after the sample of the same instant.
+    fn lateral(&mut self, _s: &LateralSample) -> std::io::Result<()> {
+        Ok(())
+    }
+    /// The lateral totals, just before [`Recorder::finish`].
+    fn lateral_finish(&mut self, _s: &LateralSummary) -> std::io::Result<()> {
         Ok(())
     }
     fn finish(&mut self, _summary: &Summary) -> std::io::Result<()> {
@@ -160,6 +243,8 @@ impl Recorder for NullRecorder {}
 pub struct MemoryRecorder {
     pub samples: Vec<Sample>,
     pub impacts: Vec<ImpactEvent>,
+    pub lateral: Vec<LateralSample>,
+    pub lateral_summary: Option<LateralSummary>,
     pub summary: Option<Summary>,
 }
 
@@ -170,6 +255,14 @@ impl Recorder for MemoryRecorder {
     }
     fn impact(&mut self, e: &ImpactEvent) -> std::io::Result<()> {
         self.impacts.push(*e);
+        Ok(())
+    }
+    fn lateral(&mut self, s: &LateralSample) -> std::io::Result<()> {
+        self.lateral.push(*s);
+        Ok(())
+    }
+    fn lateral_finish(&mut self, s: &LateralSummary) -> std::io::Result<()> {
+        self.lateral_summary = Some(s.clone());
         Ok(())
     }
     fn finish(&mut self, summary: &Summary) -> std::io::Result<()> {
@@ -186,6 +279,12 @@ impl<R: Recorder + ?Sized> Recorder for &mut R {
     fn impact(&mut self, e: &ImpactEvent) -> std::io::Result<()> {
         (**self).impact(e)
     }
+    fn lateral(&mut self, s: &LateralSample) -> std::io::Result<()> {
+        (**self).lateral(s)
+    }
+    fn lateral_finish(&mut self, s: &LateralSummary) -> std::io::Result<()> {
+        (**self).lateral_finish(s)
+    }
     fn finish(&mut self, summary: &Summary) -> std::io::Result<()> {
         (**self).finish(summary)
     }
@@ -199,6 +298,12 @@ impl<R: Recorder + ?Sized> Recorder for Box<R> {
     fn impact(&mut self, e: &ImpactEvent) -> std::io::Result<()> {
         (**self).impact(e)
     }
+    fn lateral(&mut self, s: &LateralSample) -> std::io::Result<()> {
+        (**self).lateral(s)
+    }
+    fn lateral_finish(&mut self, s: &LateralSummary) -> std::io::Result<()> {
+        (**self).lateral_finish(s)
+    }
     fn finish(&mut self, summary: &Summary) -> std::io::Result<()> {
         (**self).finish(summary)
     }
@@ -211,6 +316,12 @@ impl<R: Recorder> Recorder for Vec<R> {
     }
     fn impact(&mut self, e: &ImpactEvent) -> std::io::Result<()> {
         self.iter_mut().try_for_each(|r| r.impact(e))
+    }
+    fn lateral(&mut self, s: &LateralSample) -> std::io::Result<()> {
+        self.iter_mut().try_for_each(|r| r.lateral(s))
+    }
+    fn lateral_finish(&mut self, s: &LateralSummary) -> std::io::Result<()> {
+        self.iter_mut().try_for_each(|r| r.lateral_finish(s))
     }
     fn finish(&mut self, summary: &Summary) -> std::io::Result<()> {
         self.iter_mut().try_for_each(|r| r.finish(summary))
@@ -226,6 +337,14 @@ impl<A: Recorder, B: Recorder> Recorder for (A, B) {
     fn impact(&mut self, e: &ImpactEvent) -> std::io::Result<()> {
         self.0.impact(e)?;
         self.1.impact(e)
+    }
+    fn lateral(&mut self, s: &LateralSample) -> std::io::Result<()> {
+        self.0.lateral(s)?;
+        self.1.lateral(s)
+    }
+    fn lateral_finish(&mut self, s: &LateralSummary) -> std::io::Result<()> {
+        self.0.lateral_finish(s)?;
+        self.1.lateral_finish(s)
     }
     fn finish(&mut self, summary: &Summary) -> std::io::Result<()> {
         self.0.finish(summary)?;

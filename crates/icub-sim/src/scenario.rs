@@ -9,17 +9,18 @@ use serde::{Deserialize, Serialize};
 
 use crate::controller::{Controller, Feedforward, JointPd};
 use crate::gait::{HumanGait, HumanGaitOptions, StaticGait, StaticGaitParams, StepGait, StepParams};
+use crate::lateral::{LateralLqr, LateralPlane, LateralSpec, WeightShift};
 use crate::lqr::{LqrController, LqrParams};
 use crate::pd2::{Pd2Params, SecondOrderPd};
 use crate::perturb::{Perturbation, Perturbed};
 use crate::rc::RepetitivePd;
-use crate::record::{Recorder, Summary};
+use crate::record::{LateralSummary, Recorder, Summary};
 use crate::reference::{HoldPose, Reference};
-use crate::sim::{SimError, SimOptions, simulate};
+use crate::sim::{Companion, SimError, SimOptions, simulate_with};
 use crate::tracking::{TrackingReport, TrackingStats};
 
 /// The built-in scenarios: (name, TOML text); [`DEFAULT_SCENARIO`] is the default.
-pub const BUILTIN: [(&str, &str); 11] = [
+pub const BUILTIN: [(&str, &str); 12] = [
     ("walk_pd", include_str!("../scenarios/walk_pd.toml")),
     ("static_walk_lqr", include_str!("../scenarios/static_walk_lqr.toml")),
     ("static_step_lqr", include_str!("../scenarios/static_step_lqr.toml")),
@@ -31,6 +32,7 @@ pub const BUILTIN: [(&str, &str); 11] = [
     ("human_pd_rc", include_str!("../scenarios/human_pd_rc.toml")),
     ("human_pd_smoothed", include_str!("../scenarios/human_pd_smoothed.toml")),
     ("human_icub_rc", include_str!("../scenarios/human_icub_rc.toml")),
+    ("static_walk_both_planes", include_str!("../scenarios/static_walk_both_planes.toml")),
 ];
 
 /// Name of the scenario `cargo run --release` runs.
@@ -54,6 +56,9 @@ pub struct Scenario {
     /// Model mismatch, disturbances, sensor noise, initial offsets ([`crate::perturb`]).
     #[serde(default)]
     pub perturbation: Perturbation,
+    /// The frontal plane, simulated beside the sagittal one ([`crate::lateral`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lateral: Option<LateralSpec>,
 }
 
 /// Which parameters the plant uses.
@@ -127,6 +132,8 @@ pub struct RunReport {
     pub repetitive: Option<RcInfo>,
     /// Things the user should know (e.g. a learning gain outside its bound).
     pub warnings: Vec<String>,
+    /// The lateral plane's totals, in a two-plane run.
+    pub lateral: Option<LateralSummary>,
 }
 
 /// A scenario's plant model, reference, controller and initial state ([`Scenario::build`]).
@@ -145,6 +152,8 @@ pub struct Built {
     pub qd0: Vector6<f64>,
     pub repetitive: Option<RcInfo>,
     pub warnings: Vec<String>,
+    /// The lateral plane of a two-plane run.
+    pub lateral: Option<LateralPlane>,
 }
 
 /// The stage-2 design of a run ([`RepetitivePd`]).
@@ -178,6 +187,8 @@ pub enum ScenarioError {
     HumanGait { scenario: String, source: crate::gait::HumanGaitError },
     #[error("scenario `{scenario}`: `{field}` = {value} is invalid ({expected})")]
     Invalid { scenario: String, field: &'static str, value: f64, expected: &'static str },
+    #[error("scenario `{scenario}`: lateral: {message}")]
+    Lateral { scenario: String, message: String },
     #[error(transparent)]
     Sim(#[from] SimError),
 }
@@ -240,12 +251,22 @@ impl Scenario {
 
     /// [`Scenario::run`] with the tracking statistics, the repetitive design and warnings.
     pub fn run_report(&self, base_dir: Option<&Path>, recorder: &mut dyn Recorder) -> Result<RunReport, ScenarioError> {
-        let Built { plant, sim, mut reference, mut controller, q0, qd0, repetitive, warnings, .. } =
+        let Built { plant, sim, mut reference, mut controller, q0, qd0, repetitive, warnings, mut lateral, .. } =
             self.build(base_dir)?;
         let mut stats = TrackingStats::new(reference.period_s(), sim.dt_control_s);
-        let summary =
-            simulate(&plant, &sim, reference.as_mut(), controller.as_mut(), q0, qd0, &mut (&mut stats, recorder))?;
-        Ok(RunReport { summary, tracking: stats.report(), repetitive, warnings })
+        let companion = lateral.as_mut().map(|l| l as &mut dyn Companion);
+        let summary = simulate_with(
+            &plant,
+            &sim,
+            reference.as_mut(),
+            controller.as_mut(),
+            q0,
+            qd0,
+            &mut (&mut stats, recorder),
+            companion,
+        )?;
+        let lateral = lateral.map(|l| l.summary());
+        Ok(RunReport { summary, tracking: stats.report(), repetitive, warnings, lateral })
     }
 
     /// The pieces [`Scenario::run`] simulates, built and validated: for
@@ -336,7 +357,31 @@ impl Scenario {
         } else {
             controller
         };
-        Ok(Built { model, plant, sim, reference, controller, q0, qd0, repetitive, warnings })
+        let lateral = self.lateral_plane(base_dir, &model, &sim)?;
+        Ok(Built { model, plant, sim, reference, controller, q0, qd0, repetitive, warnings, lateral })
+    }
+
+    /// The lateral plane of a two-plane run, when the scenario has a `[lateral]` table.
+    fn lateral_plane(
+        &self,
+        base_dir: Option<&Path>,
+        sagittal: &Model,
+        sim: &SimOptions,
+    ) -> Result<Option<LateralPlane>, ScenarioError> {
+        let Some(spec) = &self.lateral else { return Ok(None) };
+        let err = |message: String| ScenarioError::Lateral { scenario: self.name.clone(), message };
+        let GaitSpec::Static(gait) = &self.gait else {
+            return Err(err("the lateral weight shift follows the static gait: set `gait.kind = \"static\"`".into()));
+        };
+        let model = spec.model(base_dir).map_err(|e| err(format!("parameters: {e}")))?;
+        let shift =
+            WeightShift::new(&model, gait.double_support_s, spec.com_offset_m).map_err(|e| err(e.to_string()))?;
+        let phi0 = spec.controller.phi0_rad.map_or(shift.stance_pose(), Into::into);
+        let ctrl =
+            LateralLqr::design(&model, &spec.controller, phi0, sim.dt_control_s).map_err(|e| err(e.to_string()))?;
+        let plane = LateralPlane::new(model, sagittal, shift, ctrl, sim.dt_control_s, sim.saturate_torques)
+            .map_err(|e| err(format!("parameters: {e}")))?;
+        Ok(Some(plane))
     }
 
     fn positive(&self, field: &'static str, v: f64) -> Result<(), ScenarioError> {

@@ -144,6 +144,34 @@ pub fn simulate(
     qd0: Vector6<f64>,
     recorder: &mut dyn Recorder,
 ) -> Result<Summary, SimError> {
+    simulate_with(plant_model, options, reference, controller, q0, qd0, recorder, None)
+}
+
+/// A second system that steps on the simulator's clock: once per control
+/// period, after the sagittal sample is recorded, and at every touchdown
+/// (the lateral plane of [`crate::lateral`], the report's independent-planes design).
+pub trait Companion {
+    /// Advances one control period from the sagittal sample `s`, recording its
+    /// own output; an outcome ends the whole run.
+    fn tick(&mut self, s: &Sample, recorder: &mut dyn Recorder) -> std::io::Result<Option<Outcome>>;
+    /// The sagittal swing foot has landed; `e` is the recorded event.
+    fn touchdown(&mut self, e: &ImpactEvent);
+    /// The run is over (before the summary is recorded).
+    fn finish(&mut self, recorder: &mut dyn Recorder) -> std::io::Result<()>;
+}
+
+/// [`simulate`] with a [`Companion`] stepping on the same clock.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_with(
+    plant_model: &Model,
+    options: &SimOptions,
+    reference: &mut dyn Reference,
+    controller: &mut dyn Controller,
+    q0: Vector6<f64>,
+    qd0: Vector6<f64>,
+    recorder: &mut dyn Recorder,
+    mut companion: Option<&mut dyn Companion>,
+) -> Result<Summary, SimError> {
     options.validate()?;
     if q0.iter().any(|x| !x.is_finite()) {
         return Err(SimError::NonFiniteInitialState { field: "q0" });
@@ -199,7 +227,9 @@ pub fn simulate(
             peak[i] = f64::max(peak[i], cmd[i].abs());
             saturated_samples[i] += saturated[i] as usize;
         }
-        if tau.iter().any(|v| !v.is_finite()) || x.q.iter().chain(x.qd.iter()).any(|v| !v.is_finite()) {
+        if tau.iter().any(|v| !v.is_finite())
+            || x.q.iter().chain(x.qd.iter()).any(|v| v.is_nan() || v.abs() > RUNAWAY_STATE)
+        {
             outcome = Some(Outcome::Diverged);
             break;
         }
@@ -228,6 +258,12 @@ pub fn simulate(
         };
         rec(recorder.sample(&sample), t)?;
         samples += 1;
+        if let Some(c) = companion.as_deref_mut() {
+            outcome = c.tick(&sample, recorder).map_err(|source| SimError::Recorder { t_s: t, source })?;
+            if outcome.is_some() {
+                break;
+            }
+        }
         let e = r.q - x.q;
         sq_err += e.component_mul(&e);
         max_err = max_err.zip_map(&e, |m, v| m.max(v.abs()));
@@ -279,6 +315,11 @@ pub fn simulate(
                     };
                     rec(recorder.impact(&event), event.t_s)?;
                     impacts.push(event);
+                    if validity == ImpactValidity::Valid
+                        && let Some(c) = companion.as_deref_mut()
+                    {
+                        c.touchdown(&event);
+                    }
                     if validity != ImpactValidity::Valid {
                         x = minus;
                         outcome = Some(Outcome::ImpactInvalid { validity });
@@ -341,6 +382,9 @@ pub fn simulate(
         samples,
         distance_m: stance_x,
     };
+    if let Some(c) = companion {
+        rec(c.finish(recorder), t)?;
+    }
     rec(recorder.finish(&summary), t)?;
     Ok(summary)
 }
@@ -398,6 +442,10 @@ fn fallen(posture: &icub_dynamics::Posture, o: &SimOptions, ground_z: f64) -> Op
     }
     None
 }
+
+/// A joint angle (rad) or rate (rad/s) beyond this is a diverged run, even while
+/// finite: squared tracking errors of such states would overflow the statistics.
+pub const RUNAWAY_STATE: f64 = 1e6;
 
 /// How far the swing ankle may sink below the surface before it counts as a fall (m).
 pub const SWING_PENETRATION_M: f64 = 1e-6;

@@ -2,9 +2,9 @@
 
 use std::fmt::Write;
 
-use icub_dynamics::{JOINT_NAMES, Model, nalgebra::Vector6};
+use icub_dynamics::{JOINT_NAMES, LATERAL_JOINT_NAMES, Model, nalgebra::Vector6};
 
-use crate::record::Summary;
+use crate::record::{LateralSummary, Summary};
 use crate::scenario::RunReport;
 
 /// Masses, lengths, COM height and the linearised COG row (report eq. 240) of `model`.
@@ -126,5 +126,63 @@ pub fn tracking_summary(r: &RunReport) -> String {
             let _ = writeln!(out, "last period, lag removed, RMS per joint rad: {}", cells.join(" "));
         }
     }
+    out
+}
+
+/// The lateral plane of a two-plane run: its joints against the limits, the
+/// static-balance margins per plane, the swing foot and the decoupling error.
+pub fn lateral_summary(l: &LateralSummary) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "\nlateral plane: {}", l.failure.as_deref().unwrap_or("completed"));
+    let _ = writeln!(out, "lateral stance-leg changes (mid double support): {}", l.relabellings);
+    let _ = writeln!(
+        out,
+        "{:<18} {:>12} {:>12} {:>12} {:>10} {:>10}",
+        "joint", "RMS err rad", "max err rad", "peak |τ| Nm", "limit Nm", "saturated"
+    );
+    let mut over = Vec::new();
+    for (i, joint) in LATERAL_JOINT_NAMES.iter().enumerate() {
+        let limit = l.torque_limit_nm[i].map_or("none".to_string(), |v| format!("{v:.1}"));
+        let _ = writeln!(
+            out,
+            "{:<18} {:>12.3e} {:>12.3e} {:>12.2} {:>10} {:>10}",
+            joint, l.rms_error_rad[i], l.max_error_rad[i], l.peak_torque_nm[i], limit, l.saturated_samples[i]
+        );
+        if l.torque_limit_nm[i].is_some_and(|lim| l.peak_torque_nm[i] > lim) {
+            over.push(*joint);
+        }
+    }
+    if over.is_empty() {
+        let _ = writeln!(out, "all lateral torques within the iCub's limits");
+    } else {
+        let _ = writeln!(out, "LATERAL TORQUES EXCEED THE LIMITS at: {}", over.join(", "));
+    }
+    let mm = |v: f64| v * 1000.0;
+    let verdict = if l.min_margin_m > 0.0 { "inside at every sample" } else { "LEFT THE SUPPORT POLYGON" };
+    let _ = writeln!(
+        out,
+        "COG over the support polygon: {verdict}; minimum margins: sagittal (x) {:.1} mm, lateral (y) {:.1} mm, \
+         polygon {:.1} mm (single support {:.1} mm, double support {:.1} mm)",
+        mm(l.min_margin_x_m),
+        mm(l.min_margin_y_m),
+        mm(l.min_margin_m),
+        mm(l.min_margin_single_m),
+        mm(l.min_margin_double_m)
+    );
+    let limit = l.ankle_torque_limit_nm.map_or("none".to_string(), |v| format!("{v:.1}"));
+    let _ = writeln!(
+        out,
+        "swing foot off the ground: within {:.2e} rad of level in pitch, {:.2e} rad in roll; \
+         ankle loop peaks {:.2} / {:.2} N m (limit {limit})",
+        l.max_foot_pitch_rad, l.max_foot_roll_rad, l.peak_ankle_torque_nm[0], l.peak_ankle_torque_nm[1]
+    );
+    let _ = writeln!(
+        out,
+        "decoupling: the sagittal motion shortens the legs' frontal projection by up to {:.1} mm (stance) and \
+         {:.1} mm (swing); the stance leg's moves the lateral COM by up to {:.2} mm",
+        mm(l.max_leg_shortening_m[0]),
+        mm(l.max_leg_shortening_m[1]),
+        mm(l.max_com_y_error_m)
+    );
     out
 }

@@ -144,6 +144,9 @@ fn run(name: &str, out: Option<PathBuf>, csv: Option<PathBuf>, no_log: bool, qui
     let wall = started.elapsed().as_secs_f64();
     print!("{}", icub_sim::summary::run_summary(&scenario.name, &report.summary, wall));
     print!("{}", icub_sim::summary::tracking_summary(&report));
+    if let Some(l) = &report.lateral {
+        print!("{}", icub_sim::summary::lateral_summary(l));
+    }
     for w in &report.warnings {
         eprintln!("icub-sim: warning: {w}");
     }

@@ -149,6 +149,11 @@ pub struct StaticGaitParams {
     pub landing_depth_m: f64,
     /// Start every step from the measured pose instead of the table (module docs). Default false.
     pub start_from_measured: bool,
+    /// Hold set point 1 this long at the start of every step, both feet on the
+    /// ground, before the swing foot lifts (s, 0 to 60): the double support in which
+    /// the lateral plane shifts the weight onto the stance foot (report 7.4;
+    /// [`crate::lateral`]). Default 0 (the report's gait lifts at once).
+    pub double_support_s: f64,
 }
 
 impl StaticGaitParams {
@@ -171,6 +176,14 @@ impl StaticGaitParams {
         let d = self.landing_depth_m;
         if !(d.is_finite() && (0.0..=0.05).contains(&d)) {
             return Err(GaitError::InvalidParameter { field: "landing_depth_m", value: d, expected: "0 <= d <= 0.05" });
+        }
+        let ds = self.double_support_s;
+        if !(ds.is_finite() && (0.0..=60.0).contains(&ds)) {
+            return Err(GaitError::InvalidParameter {
+                field: "double_support_s",
+                value: ds,
+                expected: "0 <= d <= 60 s",
+            });
         }
         Ok(())
     }
@@ -260,9 +273,15 @@ impl StaticGait {
         &self.times_s
     }
 
-    /// Nominal duration of one step, set point 1 to 13 (s): 12.57 for Table 2, 1.2 fast.
+    /// Nominal duration of one step, set point 1 to 13 (s): 12.57 for Table 2, 1.2 fast;
+    /// the double support before it is not included.
     pub fn step_duration_s(&self) -> f64 {
         self.times_s[12]
+    }
+
+    /// The double support that opens every step, set point 1 held (s).
+    pub fn double_support_s(&self) -> f64 {
+        self.params.double_support_s
     }
 
     /// The current step's set points (rad), after [`Reference::begin_step`].
@@ -382,11 +401,12 @@ impl Reference for StaticGait {
         Ok(())
     }
 
+    /// Set point 1 for the first `double_support_s`, then the table from its start.
     fn sample(&self, t_step_s: f64) -> Result<RefSample, GaitError> {
         if !t_step_s.is_finite() {
             return Err(GaitError::InvalidParameter { field: "t_step_s", value: t_step_s, expected: "finite" });
         }
-        Ok(self.sample_at(t_step_s))
+        Ok(self.sample_at(t_step_s - self.params.double_support_s))
     }
 }
 

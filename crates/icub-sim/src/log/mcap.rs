@@ -12,13 +12,18 @@ use ::mcap::{McapError, WriteOptions, Writer};
 use icub_dynamics::JOINT_NAMES;
 use serde::Serialize;
 
+use super::lateral::{
+    LATERAL_TOPICS, LateralJointStateMsg, LateralReferenceMsg, LateralSummaryMsg, LateralTorqueMsg, SupportMsg,
+    SwingFootMsg, lateral_schema, lateral_schema_name,
+};
 use super::{
     ComMsg, DEFAULT_FLUSH_INTERVAL_S, GroundReactionMsg, ImpactMsg, JointStateMsg, LOG_FORMAT_VERSION, LogError,
     ReferenceMsg, Result, RunLog, SummaryMsg, TOPIC_COM, TOPIC_EVENTS, TOPIC_GROUND_REACTION, TOPIC_JOINT_STATE,
     TOPIC_REFERENCE, TOPIC_SUMMARY, TOPIC_TORQUE, TOPICS, TorqueMsg, log_time_ns, sample_from_parts, schema,
     schema_name,
 };
-use crate::record::{ImpactEvent, Recorder, Sample, Summary};
+use crate::record::{ImpactEvent, LateralSample, LateralSummary, Recorder, Sample, Summary};
+use icub_dynamics::LATERAL_JOINT_NAMES;
 
 /// A chunk also ends when it grows past this many bytes (uncompressed), whatever the time.
 pub const MAX_CHUNK_BYTES: u64 = 8 << 20;
@@ -85,6 +90,10 @@ pub struct McapRecorder<W: Write + Seek> {
     next_flush_ns: u64,
     chunk_has_data: bool,
     named_joints: bool,
+    /// Channel ids of [`LATERAL_TOPICS`], added at the first lateral sample.
+    lateral: Option<[u16; 6]>,
+    lateral_seq: u32,
+    last_log_time_ns: u64,
 }
 
 impl McapRecorder<BufWriter<File>> {
@@ -158,6 +167,9 @@ impl<W: Write + Seek> McapRecorder<W> {
             next_flush_ns: flush_interval_ns,
             chunk_has_data: false,
             named_joints: opts.named_joints,
+            lateral: None,
+            lateral_seq: 0,
+            last_log_time_ns: 0,
         })
     }
 
@@ -185,6 +197,24 @@ impl<W: Write + Seek> McapRecorder<W> {
         Ok(())
     }
 
+    /// The lateral channels, added to the file the first time they are needed.
+    fn lateral_channels(&mut self) -> std::io::Result<[u16; 6]> {
+        if let Some(ids) = self.lateral {
+            return Ok(ids);
+        }
+        let w = self.writer()?;
+        let mut ids = [0u16; 6];
+        for (id, topic) in ids.iter_mut().zip(LATERAL_TOPICS) {
+            let schema_json = serde_json::to_vec(&lateral_schema(topic).expect("every lateral topic has a schema"))?;
+            let name = lateral_schema_name(topic).expect("every lateral topic has a schema name");
+            let schema_id = w.add_schema(name, "jsonschema", &schema_json).map_err(io_error)?;
+            let meta = BTreeMap::from([("joint_names".to_string(), LATERAL_JOINT_NAMES.join(","))]);
+            *id = w.add_channel(schema_id, topic, "json", &meta).map_err(io_error)?;
+        }
+        self.lateral = Some(ids);
+        Ok(ids)
+    }
+
     /// Ends the current chunk and flushes the stream.
     fn flush_chunk(&mut self) -> std::io::Result<()> {
         if self.chunk_has_data {
@@ -198,6 +228,7 @@ impl<W: Write + Seek> McapRecorder<W> {
 impl<W: Write + Seek> Recorder for McapRecorder<W> {
     fn sample(&mut self, s: &Sample) -> std::io::Result<()> {
         let t = log_time_ns(s.t_s);
+        self.last_log_time_ns = t;
         if t >= self.next_flush_ns {
             self.flush_chunk()?;
             self.next_flush_ns = (t / self.flush_interval_ns + 1).saturating_mul(self.flush_interval_ns);
@@ -217,6 +248,25 @@ impl<W: Write + Seek> Recorder for McapRecorder<W> {
         self.put(self.ch.events, seq, log_time_ns(e.t_s), &ImpactMsg::new(e))?;
         self.event_seq = self.event_seq.wrapping_add(1);
         Ok(())
+    }
+
+    fn lateral(&mut self, s: &LateralSample) -> std::io::Result<()> {
+        let ch = self.lateral_channels()?;
+        let (seq, t) = (self.lateral_seq, log_time_ns(s.t_s));
+        self.put(ch[0], seq, t, &LateralJointStateMsg::new(s))?;
+        self.put(ch[1], seq, t, &LateralReferenceMsg::new(s))?;
+        self.put(ch[2], seq, t, &LateralTorqueMsg::new(s))?;
+        self.put(ch[3], seq, t, &SupportMsg::new(s))?;
+        self.put(ch[4], seq, t, &SwingFootMsg::new(s))?;
+        self.lateral_seq = self.lateral_seq.wrapping_add(1);
+        Ok(())
+    }
+
+    fn lateral_finish(&mut self, s: &LateralSummary) -> std::io::Result<()> {
+        let ch = self.lateral_channels()?;
+        // Stamped at the last lateral sample's time (the summary's own time is not known here).
+        let t = self.last_log_time_ns;
+        self.put(ch[5], 0, t, &LateralSummaryMsg::new(s))
     }
 
     fn finish(&mut self, summary: &Summary) -> std::io::Result<()> {

@@ -42,6 +42,7 @@ use serde::{Deserialize, Serialize};
 use crate::record::{ImpactEvent, Outcome, Sample, Summary};
 
 pub mod csv;
+pub mod lateral;
 pub mod mcap;
 
 pub use self::csv::{CsvRecorder, read_csv_impacts, read_csv_samples};
@@ -415,6 +416,7 @@ impl OutcomeMsg {
             Outcome::FootLifted { normal_n } => m.normal_n = Some(*normal_n),
             Outcome::ImpactInvalid { validity } => m.validity = Some(validity_name(*validity).to_string()),
             Outcome::ReferenceFailed { message } => m.message = Some(message.clone()),
+            Outcome::LateralFailed { reason } => m.reason = Some(reason.clone()),
         }
         m
     }
@@ -430,6 +432,7 @@ impl OutcomeMsg {
             "foot_lifted" => Outcome::FootLifted { normal_n: self.normal_n? },
             "impact_invalid" => Outcome::ImpactInvalid { validity: parse_validity(self.validity.as_deref()?)? },
             "reference_failed" => Outcome::ReferenceFailed { message: self.message.clone()? },
+            "lateral_failed" => Outcome::LateralFailed { reason: self.reason.clone()? },
             _ => return None,
         })
     }

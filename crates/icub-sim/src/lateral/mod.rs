@@ -1,0 +1,54 @@
+//! The frontal plane of the walk (issue 10; report 7.1 and 7.4): the lateral
+//! model's own loop, the weight shift that keeps the COG over the support foot
+//! in both planes, and the two-plane run that steps it on the sagittal clock.
+//!
+//! - [`weight_shift`]: the lateral reference, synchronised with the static gait's double support;
+//! - [`lqr`]: the section 7 design (1 ms ZOH, reduced-order observer, integral LQR) on the lateral model;
+//! - [`support`]: the support polygon and the COM's margins over it;
+//! - [`plane`]: the lateral plant, loop and reference as a [`crate::sim::Companion`].
+//!
+//! A scenario turns it on with a `[lateral]` table and a static gait with
+//! `double_support_s > 0` (built-in `static_walk_both_planes`).
+
+pub mod lqr;
+pub mod plane;
+pub mod support;
+pub mod weight_shift;
+
+use std::path::{Path, PathBuf};
+
+use icub_dynamics::{LateralModel, LateralParams};
+use serde::{Deserialize, Serialize};
+
+pub use lqr::{LateralDesignError, LateralLqr, LateralLqrParams};
+pub use plane::LateralPlane;
+pub use weight_shift::{LateralRef, WeightShift, WeightShiftError, parallel_legs};
+
+/// The `[lateral]` table of a scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LateralSpec {
+    /// `"icub"` or a path to a lateral `.json`/`.toml` parameter file (relative to the scenario's folder).
+    pub params: String,
+    /// Where the COM sits in single support: this far inward (toward the swing foot)
+    /// of the stance sole's centre (m). Default 0.
+    pub com_offset_m: f64,
+    pub controller: LateralLqrParams,
+}
+
+impl Default for LateralSpec {
+    fn default() -> Self {
+        LateralSpec { params: "icub".into(), com_offset_m: 0.0, controller: LateralLqrParams::default() }
+    }
+}
+
+impl LateralSpec {
+    /// The lateral model (relative parameter paths from `base_dir`).
+    pub fn model(&self, base_dir: Option<&Path>) -> Result<LateralModel, icub_dynamics::ParamError> {
+        let params = match self.params.as_str() {
+            "icub" => LateralParams::icub(),
+            file => LateralParams::from_file(base_dir.map_or_else(|| PathBuf::from(file), |d| d.join(file)))?,
+        };
+        LateralModel::new(params)
+    }
+}
