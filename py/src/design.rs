@@ -132,6 +132,9 @@ pub fn markov_parameters<'py>(
     C: &Bound<'py, PyAny>,
     taps: usize,
 ) -> PyResult<Bound<'py, PyArray3<f64>>> {
+    if taps == 0 {
+        return Err(PyValueError::new_err("taps: at least 1 Markov parameter, got 0"));
+    }
     let (a, b, c) = (matrix(A, "A")?, matrix(B, "B")?, matrix(C, "C")?);
     let g = icub_control::markov_parameters(&a, &b, &c, taps).map_err(|e| control_error(py, &e))?;
     let (p, m) = (c.nrows(), b.ncols());

@@ -8,7 +8,7 @@
 //! |---|---|
 //! | [`ParamError`] (every variant) | `icub_walk.ParameterError` (`IcubWalkError`, `ValueError`) |
 //! | [`DynamicsError::Params`] | `icub_walk.ParameterError` |
-//! | [`DynamicsError::NonFiniteInput`] | `ValueError` (bad input, SPEC section 4) |
+//! | [`DynamicsError::NonFiniteInput`], [`DynamicsError::Overflow`] | `ValueError` (bad input, SPEC section 4) |
 //! | [`DynamicsError::MassMatrixNotSpd`] | `icub_walk.DynamicsError` (`IcubWalkError`) |
 //! | bad arrays (shape, dtype, NaN/inf; `conv.rs`) | `ValueError` |
 //! | [`ControlError`] argument variants (shape, non-finite, `dt <= 0`, asymmetric or indefinite weights) | `ValueError` |
@@ -50,7 +50,7 @@ pub fn param_error(py: Python<'_>, e: &ParamError) -> PyErr {
 pub fn dynamics_error(py: Python<'_>, e: &DynamicsError) -> PyErr {
     match e {
         DynamicsError::Params(p) => param_error(py, p),
-        DynamicsError::NonFiniteInput { .. } => PyValueError::new_err(e.to_string()),
+        DynamicsError::NonFiniteInput { .. } | DynamicsError::Overflow { .. } => PyValueError::new_err(e.to_string()),
         DynamicsError::MassMatrixNotSpd { .. } => raise(py, &DYNAMICS_ERROR, "DynamicsError", e.to_string()),
     }
 }

@@ -32,6 +32,9 @@ pub enum DynamicsError {
     MassMatrixNotSpd { input: &'static str },
     #[error("input `{what}` has a non-finite entry at index {index}: {value}")]
     NonFiniteInput { what: &'static str, index: usize, value: f64 },
+    /// Finite inputs whose result overflowed (e.g. joint rates of 1e300 rad/s in the impact map).
+    #[error("{what}: the result is not finite (input `{input}` too large)")]
+    Overflow { what: &'static str, input: &'static str },
 }
 
 pub type ParamResult<T> = std::result::Result<T, ParamError>;

@@ -64,11 +64,13 @@ impl ImpactInfo {
     /// Checks the impulse against a friction cone of coefficient `mu` and the lift-off of the old stance foot.
     pub fn validity(&self, mu: f64) -> ImpactValidity {
         let f = self.impulse_ns;
-        if f.y <= 0.0 {
+        let lift = self.old_stance_ankle_velocity_m_s.y;
+        // A NaN anywhere is never valid.
+        if f.y.is_nan() || f.y <= 0.0 {
             ImpactValidity::Pulls
-        } else if f.x.abs() > mu * f.y {
+        } else if f.x.is_nan() || mu.is_nan() || f.x.abs() > mu * f.y {
             ImpactValidity::Slips
-        } else if self.old_stance_ankle_velocity_m_s.y <= 0.0 {
+        } else if lift.is_nan() || lift <= 0.0 {
             ImpactValidity::NoLiftOff
         } else {
             ImpactValidity::Valid
@@ -120,8 +122,9 @@ impl Model {
     ///
     /// `q`: configuration at touchdown (rad), `qd`: rates just before (rad/s).
     /// The map itself holds for any `q`; whether the touchdown is physical is
-    /// [`ImpactInfo::validity`]'s question. Fails on a non-finite input, or if
-    /// `M_e` or `E2 M_e⁻¹ E2ᵀ` is numerically singular.
+    /// [`ImpactInfo::validity`]'s question. Fails on a non-finite input, if
+    /// `M_e` or `E2 M_e⁻¹ E2ᵀ` is numerically singular, or if the rates are so large
+    /// that the impulse or the energies overflow.
     pub fn impact(&self, q: &Vector6<f64>, qd: &Vector6<f64>) -> Result<(Vector6<f64>, Vector6<f64>, ImpactInfo)> {
         crate::model::check_finite("q", q)?;
         crate::model::check_finite("qd", qd)?;
@@ -144,6 +147,12 @@ impl Model {
             kinetic_before_j: 0.5 * qd_minus.dot(&(me * qd_minus)),
             kinetic_after_j: 0.5 * qd_plus_e.dot(&(me * qd_plus_e)),
         };
+        let finite = qd_plus_e.iter().chain(impulse.iter()).all(|v| v.is_finite())
+            && info.kinetic_before_j.is_finite()
+            && info.kinetic_after_j.is_finite();
+        if !finite {
+            return Err(DynamicsError::Overflow { what: "impact map", input: "qd" });
+        }
         Ok((relabel(q), relabel(&qd_plus), info))
     }
 

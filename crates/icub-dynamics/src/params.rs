@@ -253,47 +253,51 @@ impl Params {
         serde_json::to_string_pretty(self).expect("parameters serialise to JSON")
     }
 
-    /// Checks every field: finite; masses, lengths and gravity > 0; inertias,
-    /// armature and friction >= 0; each link has inertia about its proximal
-    /// joint (so M(q) is positive definite); limits ordered.
+    /// Checks every field: finite and inside a physical range (so that M(q)
+    /// stays well enough conditioned for its Cholesky factorisation):
+    /// gravity in (0, 100] m/s²; masses in [1e-3, 1e3] kg; lengths in
+    /// [1e-3, 10] m; CoM positions, foot heights and sole extents within 10 m;
+    /// inertias and armature in [0, 1e3] kg m²; friction and torque limits up
+    /// to 1e6; each link has inertia about its proximal joint (so M(q) is
+    /// positive definite); limits ordered. Errors name the field and the value.
     pub fn validate(&self) -> ParamResult<()> {
         let mut c = Checker::default();
-        c.positive("gravity_m_s2", self.gravity_m_s2);
+        c.range("gravity_m_s2", self.gravity_m_s2, Range::GRAVITY);
         for (seg, s) in [("shank", &self.shank), ("thigh", &self.thigh)] {
-            c.positive(&format!("{seg}.mass_kg"), s.mass_kg);
-            c.positive(&format!("{seg}.length_m"), s.length_m);
-            c.finite(&format!("{seg}.com_from_upper_joint_m"), s.com_from_upper_joint_m);
-            c.finite(&format!("{seg}.com_forward_m"), s.com_forward_m);
-            c.non_negative(&format!("{seg}.inertia_kgm2"), s.inertia_kgm2);
+            c.range(&format!("{seg}.mass_kg"), s.mass_kg, Range::MASS);
+            c.range(&format!("{seg}.length_m"), s.length_m, Range::LENGTH);
+            c.range(&format!("{seg}.com_from_upper_joint_m"), s.com_from_upper_joint_m, Range::POSITION);
+            c.range(&format!("{seg}.com_forward_m"), s.com_forward_m, Range::POSITION);
+            c.range(&format!("{seg}.inertia_kgm2"), s.inertia_kgm2, Range::INERTIA);
         }
         let f = &self.foot;
-        c.positive("foot.mass_kg", f.mass_kg);
-        c.finite("foot.com_forward_m", f.com_forward_m);
-        c.finite("foot.com_up_m", f.com_up_m);
-        c.non_negative("foot.inertia_kgm2", f.inertia_kgm2);
-        c.non_negative("foot.ankle_height_m", f.ankle_height_m);
-        c.non_negative("foot.sole_front_m", f.sole_front_m);
-        c.non_negative("foot.sole_back_m", f.sole_back_m);
+        c.range("foot.mass_kg", f.mass_kg, Range::MASS);
+        c.range("foot.com_forward_m", f.com_forward_m, Range::POSITION);
+        c.range("foot.com_up_m", f.com_up_m, Range::POSITION);
+        c.range("foot.inertia_kgm2", f.inertia_kgm2, Range::INERTIA);
+        c.range("foot.ankle_height_m", f.ankle_height_m, Range::EXTENT);
+        c.range("foot.sole_front_m", f.sole_front_m, Range::EXTENT);
+        c.range("foot.sole_back_m", f.sole_back_m, Range::EXTENT);
         let p = &self.pelvis;
-        c.positive("pelvis.mass_kg", p.mass_kg);
-        c.positive("pelvis.length_m", p.length_m);
-        c.finite("pelvis.com_from_hip_m", p.com_from_hip_m);
-        c.finite("pelvis.com_forward_m", p.com_forward_m);
-        c.non_negative("pelvis.inertia_kgm2", p.inertia_kgm2);
+        c.range("pelvis.mass_kg", p.mass_kg, Range::MASS);
+        c.range("pelvis.length_m", p.length_m, Range::LENGTH);
+        c.range("pelvis.com_from_hip_m", p.com_from_hip_m, Range::POSITION);
+        c.range("pelvis.com_forward_m", p.com_forward_m, Range::POSITION);
+        c.range("pelvis.inertia_kgm2", p.inertia_kgm2, Range::INERTIA);
         let t = &self.trunk;
-        c.positive("trunk.mass_kg", t.mass_kg);
-        c.finite("trunk.com_from_waist_m", t.com_from_waist_m);
-        c.finite("trunk.com_forward_m", t.com_forward_m);
-        c.non_negative("trunk.inertia_kgm2", t.inertia_kgm2);
+        c.range("trunk.mass_kg", t.mass_kg, Range::MASS);
+        c.range("trunk.com_from_waist_m", t.com_from_waist_m, Range::POSITION);
+        c.range("trunk.com_forward_m", t.com_forward_m, Range::POSITION);
+        c.range("trunk.inertia_kgm2", t.inertia_kgm2, Range::INERTIA);
 
         let j = &self.joints;
-        c.non_negative("joints.coulomb_smoothing_rad_s", j.coulomb_smoothing_rad_s);
+        c.range("joints.coulomb_smoothing_rad_s", j.coulomb_smoothing_rad_s, Range::FRICTION);
         for i in 0..NJ {
-            c.non_negative(&format!("joints.armature_kgm2[{i}]"), j.armature_kgm2[i]);
-            c.non_negative(&format!("joints.viscous_nms_per_rad[{i}]"), j.viscous_nms_per_rad[i]);
-            c.non_negative(&format!("joints.coulomb_nm[{i}]"), j.coulomb_nm[i]);
+            c.range(&format!("joints.armature_kgm2[{i}]"), j.armature_kgm2[i], Range::INERTIA);
+            c.range(&format!("joints.viscous_nms_per_rad[{i}]"), j.viscous_nms_per_rad[i], Range::FRICTION);
+            c.range(&format!("joints.coulomb_nm[{i}]"), j.coulomb_nm[i], Range::FRICTION);
             if let Some(lim) = j.torque_limit_nm.as_array()[i] {
-                c.positive(&format!("joints.torque_limit_nm[{i}]"), lim);
+                c.range(&format!("joints.torque_limit_nm[{i}]"), lim, Range::TORQUE_LIMIT);
             }
             c.finite(&format!("joints.position_min_rad[{i}]"), j.position_min_rad[i]);
             c.finite(&format!("joints.position_max_rad[{i}]"), j.position_max_rad[i]);
@@ -365,7 +369,33 @@ impl Checker {
             self.set(ParamError::OutOfRange { field: field.to_string(), value: v, expected: ">= 0" });
         }
     }
+    fn range(&mut self, field: &str, v: f64, r: Range) {
+        let above_min = if r.min_inclusive { v >= r.min } else { v > r.min };
+        if self.finite(field, v) && !(above_min && v <= r.max) {
+            self.set(ParamError::OutOfRange { field: field.to_string(), value: v, expected: r.text });
+        }
+    }
     pub(crate) fn done(self) -> ParamResult<()> {
         self.err.map_or(Ok(()), Err)
     }
+}
+
+/// The accepted interval of a kind of parameter (see [`Params::validate`]).
+#[derive(Clone, Copy)]
+struct Range {
+    min: f64,
+    min_inclusive: bool,
+    max: f64,
+    text: &'static str,
+}
+
+impl Range {
+    const GRAVITY: Range = Range { min: 0.0, min_inclusive: false, max: 100.0, text: "in (0, 100] m/s^2" };
+    const MASS: Range = Range { min: 1e-3, min_inclusive: true, max: 1e3, text: "in [1e-3, 1e3] kg" };
+    const LENGTH: Range = Range { min: 1e-3, min_inclusive: true, max: 10.0, text: "in [1e-3, 10] m" };
+    const POSITION: Range = Range { min: -10.0, min_inclusive: true, max: 10.0, text: "in [-10, 10] m" };
+    const EXTENT: Range = Range { min: 0.0, min_inclusive: true, max: 10.0, text: "in [0, 10] m" };
+    const INERTIA: Range = Range { min: 0.0, min_inclusive: true, max: 1e3, text: "in [0, 1e3] kg m^2" };
+    const FRICTION: Range = Range { min: 0.0, min_inclusive: true, max: 1e6, text: "in [0, 1e6]" };
+    const TORQUE_LIMIT: Range = Range { min: 0.0, min_inclusive: false, max: 1e6, text: "in (0, 1e6] N m" };
 }

@@ -10,6 +10,7 @@ pub mod controller;
 pub mod feasibility;
 pub mod gait;
 pub mod gait_search;
+pub mod harness;
 pub mod integrator;
 pub mod lateral;
 pub mod log;

@@ -438,9 +438,20 @@ fn num(v: f64) -> String {
     if v.is_nan() { String::new() } else { format!("{v}") }
 }
 
-/// Writes the rows as CSV (shortest round-trip floats; empty cells for missing values).
+/// Writes the rows as CSV (shortest round-trip floats; empty cells for missing values):
+/// [`write_csv_header`] then [`write_csv_rows`].
 pub fn write_csv(spec: &SweepSpec, rows: &[SampleResult], out: &mut dyn std::io::Write) -> std::io::Result<()> {
-    writeln!(out, "{}", csv_header(spec).iter().map(|h| csv_field(h)).collect::<Vec<_>>().join(","))?;
+    write_csv_header(spec, out)?;
+    write_csv_rows(rows, out)
+}
+
+/// The header line of [`write_csv`] ([`csv_header`]).
+pub fn write_csv_header(spec: &SweepSpec, out: &mut dyn std::io::Write) -> std::io::Result<()> {
+    writeln!(out, "{}", csv_header(spec).iter().map(|h| csv_field(h)).collect::<Vec<_>>().join(","))
+}
+
+/// The rows of [`write_csv`], one line each, for a results file written in batches.
+pub fn write_csv_rows(rows: &[SampleResult], out: &mut dyn std::io::Write) -> std::io::Result<()> {
     for r in rows {
         let mut cells = vec![r.sample.index.to_string(), r.sample.seed.to_string()];
         for (_, v) in &r.sample.values {

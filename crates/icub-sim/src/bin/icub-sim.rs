@@ -67,6 +67,9 @@ enum Command {
     },
 }
 
+/// Samples per batch of `icub-sim sweep`: rows are written after each batch.
+const SWEEP_BATCH: usize = 4096;
+
 /// Advances a progress bar with simulated time.
 struct Progress(ProgressBar);
 
@@ -167,7 +170,7 @@ fn sweep(
     threads: Option<usize>,
     quiet: bool,
 ) -> Result<(), String> {
-    use icub_sim::sweep::{SweepSpec, run_sweep, write_csv};
+    use icub_sim::sweep::{SweepSpec, run_sweep, write_csv_header, write_csv_rows};
     let name = spec_path.to_string_lossy();
     let (spec, dir) = if !spec_path.exists() && !name.ends_with(".toml") {
         (SweepSpec::builtin(&name).map_err(|e| e.to_string())?, PathBuf::new())
@@ -187,11 +190,15 @@ fn sweep(
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| format!("cannot create `{}`: {e}", dir.display()))?;
     }
-    // Open the output before the work, so a bad path fails at once.
-    let mut file = std::io::BufWriter::new(
-        std::fs::File::create(out).map_err(|e| format!("cannot write `{}`: {e}", out.display()))?,
-    );
-    let count = only.as_ref().map_or(n, |v| v.len());
+    // Open the output and write its header before the work, so a bad path or a full
+    // device fails at once.
+    let cannot_write = |e: std::io::Error| format!("cannot write `{}`: {e}", out.display());
+    let mut file = std::io::BufWriter::new(std::fs::File::create(out).map_err(cannot_write)?);
+    write_csv_header(&spec, &mut file).and_then(|_| std::io::Write::flush(&mut file)).map_err(cannot_write)?;
+    if let Some(bad) = only.iter().flatten().find(|&&i| i >= n) {
+        return Err(format!("sweep `{}`: sample index {bad} is past the {n} samples", spec.name));
+    }
+    let count = only.as_ref().map_or(n, Vec::len);
     let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new(count as u64) };
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} samples ({elapsed}, eta {eta})").expect("valid template"),
@@ -201,24 +208,27 @@ fn sweep(
         .build()
         .map_err(|e| format!("cannot start the worker threads: {e}"))?;
     let started = std::time::Instant::now();
-    let rows =
-        pool.install(|| run_sweep(&spec, Some(&dir), only.as_deref(), &|| bar.inc(1))).map_err(|e| e.to_string())?;
+    // Batches of samples, each written (and flushed) as soon as it is done: the results
+    // held in memory are bounded by the batch, whatever the number of samples.
+    let (mut done, mut ok) = (0usize, 0usize);
+    let mut outcomes = std::collections::BTreeMap::<String, usize>::new();
+    for start in (0..count).step_by(SWEEP_BATCH) {
+        let end = (start + SWEEP_BATCH).min(count);
+        let batch: Vec<usize> = only.as_ref().map_or_else(|| (start..end).collect(), |v| v[start..end].to_vec());
+        let rows =
+            pool.install(|| run_sweep(&spec, Some(&dir), Some(&batch), &|| bar.inc(1))).map_err(|e| e.to_string())?;
+        write_csv_rows(&rows, &mut file).and_then(|_| std::io::Write::flush(&mut file)).map_err(cannot_write)?;
+        done += rows.len();
+        ok += rows.iter().filter(|r| r.succeeded()).count();
+        for r in &rows {
+            *outcomes.entry(r.outcome.clone()).or_default() += 1;
+        }
+    }
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
-    write_csv(&spec, &rows, &mut file).map_err(|e| format!("cannot write `{}`: {e}", out.display()))?;
-    std::io::Write::flush(&mut file).map_err(|e| format!("cannot write `{}`: {e}", out.display()))?;
-    let ok = rows.iter().filter(|r| r.succeeded()).count();
-    let mut outcomes = std::collections::BTreeMap::<&str, usize>::new();
-    for r in &rows {
-        *outcomes.entry(r.outcome.as_str()).or_default() += 1;
-    }
-    println!("sweep: {} ({} samples, {} threads)", spec.name, rows.len(), pool.current_num_threads());
-    println!(
-        "completed: {ok} of {} ({:.1} %); outcomes: {outcomes:?}",
-        rows.len(),
-        100.0 * ok as f64 / rows.len().max(1) as f64
-    );
-    println!("wall: {wall:.2} s ({:.1} simulations/s)", rows.len() as f64 / wall.max(1e-9));
+    println!("sweep: {} ({done} samples, {} threads)", spec.name, pool.current_num_threads());
+    println!("completed: {ok} of {done} ({:.1} %); outcomes: {outcomes:?}", 100.0 * ok as f64 / done.max(1) as f64);
+    println!("wall: {wall:.2} s ({:.1} simulations/s)", done as f64 / wall.max(1e-9));
     println!("results: {}", out.display());
     Ok(())
 }

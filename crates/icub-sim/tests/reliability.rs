@@ -1,0 +1,205 @@
+//! The `icub-sim` process under faults (docs/reliability.md): killed with
+//! SIGKILL in the middle of a run, pointed at a full device or a read-only
+//! location, and built in debug and release mode.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use icub_sim::log::read_mcap;
+use icub_sim::record::MemoryRecorder;
+use icub_sim::scenario::Scenario;
+
+fn icub_sim() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_icub-sim"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("icub-reliability-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// `hold_pinned` (pinned, no ground: nothing ends the run early) for `duration_s`.
+fn long_hold(dir: &Path, duration_s: f64) -> PathBuf {
+    let text = Scenario::builtin("hold_pinned").unwrap();
+    let mut s = text;
+    s.name = "long_hold".into();
+    s.sim.duration_s = duration_s;
+    let path = dir.join("long_hold.toml");
+    std::fs::write(&path, toml::to_string(&s).unwrap()).unwrap();
+    path
+}
+
+/// A real run, killed with SIGKILL once its log holds a few simulated seconds:
+/// the file is readable up to its last flush, in whole simulated seconds
+/// (the writer flushes at every one), and what it holds is exactly the start
+/// of the same run left alone.
+#[test]
+fn a_run_killed_with_sigkill_leaves_its_log_up_to_the_last_flush() {
+    use std::os::unix::process::ExitStatusExt;
+    let dir = tmp("sigkill");
+    // 20 simulated hours: far longer than the test waits.
+    let scenario = long_hold(&dir, 72_000.0);
+    let log = dir.join("killed.mcap");
+    let mut child = icub_sim()
+        .args(["run", "-q", "--out"])
+        .arg(&log)
+        .arg(&scenario)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // About 1.1 MB per simulated second: wait for more than three seconds on disk.
+    let start = Instant::now();
+    while std::fs::metadata(&log).map_or(0, |m| m.len()) < 4_000_000 {
+        assert!(child.try_wait().unwrap().is_none(), "the run ended before it was killed");
+        assert!(start.elapsed() < Duration::from_secs(600), "the log did not grow");
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    child.kill().unwrap(); // SIGKILL on Unix
+    let status = child.wait().unwrap();
+    assert_eq!(status.signal(), Some(9), "{status:?}");
+
+    let got = read_mcap(&log).unwrap();
+    assert!(got.problem.is_some(), "a killed log has no end: the reader says where it stopped");
+    assert!(got.summary.is_none());
+    let n = got.samples.len();
+    assert!(n >= 3000, "only {n} samples recovered from {} bytes", std::fs::metadata(&log).unwrap().len());
+    assert_eq!(n % 1000, 0, "{n} samples: the log is flushed at whole simulated seconds");
+    eprintln!("killed after {n} samples were recovered ({} bytes on disk)", std::fs::metadata(&log).unwrap().len());
+    for (k, s) in got.samples.iter().enumerate() {
+        assert_eq!(s.t_s, k as f64 * 1e-3, "sample {k}");
+    }
+
+    // The same run, undisturbed and as long as what was recovered: the same samples, bit for bit.
+    let mut s = Scenario::load(scenario.to_str().unwrap()).unwrap().0;
+    s.sim.duration_s = n as f64 * 1e-3;
+    let mut full = MemoryRecorder::default();
+    s.run(None, &mut full).unwrap();
+    assert_eq!(full.samples.len(), n);
+    for (a, b) in got.samples.iter().zip(&full.samples) {
+        assert_eq!((a.q, a.qd, a.tau, a.q_ref), (b.q, b.qd, b.tau, b.q_ref), "t = {}", a.t_s);
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Runs `icub-sim run hold_pinned --out <out>`; returns (exit code, stdout, stderr).
+fn run_to(out: &Path) -> (Option<i32>, String, String) {
+    let o = icub_sim().args(["run", "hold_pinned", "-q", "--out"]).arg(out).output().unwrap();
+    (o.status.code(), String::from_utf8_lossy(&o.stdout).into(), String::from_utf8_lossy(&o.stderr).into())
+}
+
+/// A full device and read-only locations fail at once, before the run, with
+/// the path and the operating system's reason; so does a sweep's results file.
+#[test]
+fn full_and_read_only_locations_fail_before_the_run() {
+    // Linux's /dev/full accepts the open and fails every write with ENOSPC.
+    let (code, out, err) = run_to(Path::new("/dev/full"));
+    assert_eq!(code, Some(2), "{out}{err}");
+    assert!(err.contains("/dev/full") && err.contains("No space left on device"), "{err}");
+    assert!(!out.contains("outcome:"), "the run must not start: {out}");
+
+    // sysfs refuses new files whoever asks (a read-only location even for root).
+    let (code, out, err) = run_to(Path::new("/sys/icub-walk-test.mcap"));
+    assert_eq!(code, Some(2), "{out}{err}");
+    assert!(err.contains("/sys/icub-walk-test.mcap"), "{err}");
+    assert!(!out.contains("outcome:"), "{out}");
+
+    // A directory without write permission (not a restriction for root, who skips this case).
+    let dir = tmp("readonly");
+    let ro = dir.join("ro");
+    std::fs::create_dir(&ro).unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o555)).unwrap();
+    let privileged = std::fs::write(ro.join("probe"), b"x").is_ok();
+    if !privileged {
+        let target = ro.join("x.mcap");
+        let (code, out, err) = run_to(&target);
+        assert_eq!(code, Some(2), "{out}{err}");
+        assert!(err.contains(target.to_str().unwrap()) && err.contains("Permission denied"), "{err}");
+        assert!(!out.contains("outcome:"), "{out}");
+    }
+    std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o755)).unwrap();
+
+    // A sweep writes its CSV header before the first sample runs.
+    for (out, reason) in [("/dev/full", "No space left on device"), ("/sys/icub-walk-test.csv", "")] {
+        let started = Instant::now();
+        let o = icub_sim()
+            .args(["sweep", "robustness_human_pd_rc", "-q", "--threads", "1", "--out", out])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(out) && err.contains(reason), "{err}");
+        // 1000 samples of 15 s would take minutes; failing first takes no time.
+        assert!(!String::from_utf8_lossy(&o.stdout).contains("completed:"), "{}", started.elapsed().as_secs_f64());
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The executable of the other build profile than this test's (debug when the
+/// tests run in release mode), built by a nested cargo.
+fn other_profile_binary() -> PathBuf {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut cmd = Command::new(cargo);
+    cmd.args(["build", "-p", "icub-sim", "--bin", "icub-sim", "--message-format=json"]);
+    if cfg!(debug_assertions) {
+        cmd.arg("--release");
+    }
+    let o = cmd.current_dir(env!("CARGO_MANIFEST_DIR")).stderr(Stdio::inherit()).output().unwrap();
+    assert!(o.status.success(), "nested cargo build failed");
+    let stdout = String::from_utf8(o.stdout).unwrap();
+    stdout
+        .lines()
+        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+        .filter(|m| m["reason"] == "compiler-artifact" && m["target"]["name"] == "icub-sim")
+        .find_map(|m| m["executable"].as_str().map(PathBuf::from))
+        .expect("cargo reports the icub-sim executable")
+}
+
+/// Same scenario and seed: byte-identical MCAP logs from two runs of this
+/// build and from the debug and release builds. The scenarios cover the step
+/// gait with impacts and relabelling, the observer + integral LQR, the
+/// second-order PD with the repetitive loop, and seeded plant mismatch, torque
+/// and encoder noise.
+#[test]
+fn logs_are_byte_identical_across_runs_and_build_profiles() {
+    let dir = tmp("determinism");
+    let other = other_profile_binary();
+    let this = PathBuf::from(env!("CARGO_BIN_EXE_icub-sim"));
+    assert_ne!(other, this);
+    let mut noisy = Scenario::builtin("static_walk_lqr").unwrap();
+    noisy.name = "noisy_lqr".into();
+    noisy.sim.duration_s = 1.5;
+    noisy.perturbation.seed = 7;
+    noisy.perturbation.mass_scale = 1.05;
+    noisy.perturbation.torque_noise_std_nm = 0.05;
+    noisy.perturbation.encoder_noise_std_rad = 1e-4;
+    noisy.perturbation.initial_q_std_rad = 1e-3;
+    let mut cases = Vec::new();
+    // human_pd_rc past its first period (0.987 s), so the repetitive update acts. (The
+    // default human_icub_rc designs its loop over a 3 s period: over a minute unoptimised.)
+    for (name, duration_s) in [("walk_pd", 2.0), ("static_walk_lqr", 1.0), ("human_pd_rc", 1.2)] {
+        let mut s = Scenario::builtin(name).unwrap();
+        s.sim.duration_s = duration_s;
+        cases.push(s);
+    }
+    cases.push(noisy);
+    for s in &cases {
+        let path = dir.join(format!("{}.toml", s.name));
+        std::fs::write(&path, toml::to_string(s).unwrap()).unwrap();
+        let mut logs = Vec::new();
+        for (k, exe) in [&this, &this, &other].into_iter().enumerate() {
+            let out = dir.join(format!("{}-{k}.mcap", s.name));
+            let o = Command::new(exe).args(["run", "-q", "--out"]).arg(&out).arg(&path).output().unwrap();
+            assert!(o.status.success(), "{}: {}", s.name, String::from_utf8_lossy(&o.stderr));
+            logs.push(std::fs::read(&out).unwrap());
+        }
+        assert!(read_mcap(dir.join(format!("{}-0.mcap", s.name))).unwrap().is_complete());
+        assert!(logs[0] == logs[1], "{}: two runs of one build differ", s.name);
+        assert!(logs[0] == logs[2], "{}: the debug and release builds' logs differ", s.name);
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
