@@ -212,6 +212,18 @@ impl LateralModel {
         self.tree.distal_jacobian(&self.tree.trig(phi), lateral_link::SWING_LEG)
     }
 
+    /// Swing-ankle acceleration (m/s^2, `(y, z)`) at `(φ, φ̇, φ̈)`: the second time
+    /// derivative of [`LateralModel::swing_ankle`], the base motion of the
+    /// swing-foot roll loop (report 7.1; [`PlanarTree::distal_acceleration`]).
+    pub fn swing_ankle_acceleration(
+        &self,
+        phi: &Vector4<f64>,
+        phid: &Vector4<f64>,
+        phidd: &Vector4<f64>,
+    ) -> Vector2<f64> {
+        self.tree.distal_acceleration(&self.tree.trig(phi), lateral_link::SWING_LEG, phid, phidd)
+    }
+
     /// CoM positions of the four links (m); link 4's includes the swing foot point mass.
     pub fn link_coms(&self, phi: &Vector4<f64>) -> [Vector2<f64>; 4] {
         self.tree.com_points(&self.tree.trig(phi))

@@ -89,6 +89,10 @@ pub struct LateralFoot {
     pub sole_inner_m: f64,
     /// Sole extent from the ankle roll axis away from the other foot (m), >= 0.
     pub sole_outer_m: f64,
+    /// Roll inertia about the foot CoM (kg m^2), >= 0; used only by the
+    /// swing-foot roll loop's foot body (report 7.1), not by the point-mass model.
+    #[serde(default)]
+    pub inertia_kgm2: f64,
 }
 
 /// Limit per joint by name; `None` (absent) is unlimited.
@@ -235,6 +239,7 @@ impl LateralParams {
         c.non_negative("foot.ankle_height_m", f.ankle_height_m);
         c.non_negative("foot.sole_inner_m", f.sole_inner_m);
         c.non_negative("foot.sole_outer_m", f.sole_outer_m);
+        c.non_negative("foot.inertia_kgm2", f.inertia_kgm2);
         let j = &self.joints;
         c.positive("joints.swing_ankle_roll_limit_rad", j.swing_ankle_roll_limit_rad);
         for (i, name) in LATERAL_JOINT_NAMES.iter().enumerate() {

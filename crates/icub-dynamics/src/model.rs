@@ -313,6 +313,13 @@ impl Model {
         self.tree.distal_jacobian(&self.tree.trig(q), link::SWING_SHANK)
     }
 
+    /// Swing-ankle acceleration (m/s^2, `[x, z]`) at `(q, q̇, q̈)`: the second time
+    /// derivative of [`Model::swing_ankle`], the base motion of the swing-foot
+    /// pitch loop (report 7.1; [`crate::planar_tree::PlanarTree::distal_acceleration`]).
+    pub fn swing_ankle_acceleration(&self, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> Vector2<f64> {
+        self.tree.distal_acceleration(&self.tree.trig(q), link::SWING_SHANK, qd, qdd)
+    }
+
     /// Whole-robot centre of mass (m): six links and the stance foot, both feet
     /// as point masses at their ankles (SPEC section 4).
     pub fn com(&self, q: &Vector6<f64>) -> Vector2<f64> {

@@ -614,6 +614,37 @@ impl<const N: usize> PlanarTree<N> {
         }
         jac_abs * self.t
     }
+
+    /// Acceleration of the distal point of link `k` (m/s^2) at joint rates `qd`
+    /// and accelerations `qdd`: the second time derivative of
+    /// [`PlanarTree::distal_point`], `Σ_j (ℓ_j e(a_j) + π_j e_perp(a_j))` over the
+    /// ancestors `j` plus `L_k e(a_k)`. With `de/da = e_perp`, `de_perp/da = −e`,
+    ///
+    /// `ẍ = Σ_j ä_j (ℓ_j e_perp(a_j) − π_j e(a_j)) − ȧ_j² (ℓ_j e(a_j) + π_j e_perp(a_j))`,
+    ///
+    /// `ȧ = T q̇`, `ä = T q̈`: the Jacobian term of [`PlanarTree::distal_jacobian`]
+    /// plus the centripetal term. The swing-foot loops (report 7.1) take the
+    /// swing ankle's as their base motion.
+    pub fn distal_acceleration(
+        &self,
+        tr: &Trig<N>,
+        k: usize,
+        qd: &SVector<f64, N>,
+        qdd: &SVector<f64, N>,
+    ) -> Vector2<f64> {
+        let ad = self.abs_rates(qd);
+        let add = self.map(qdd);
+        let mut acc = Vector2::zeros();
+        for j in 0..N {
+            if j == k || self.ancestors[k][j] {
+                let (l, d) = if j == k { (self.links[k].length_m, 0.0) } else { self.reach[k][j] };
+                let e_j = Vector2::new(tr.sin[j], tr.cos[j]);
+                let e_perp_j = Vector2::new(tr.cos[j], -tr.sin[j]);
+                acc += add[j] * (l * e_perp_j - d * e_j) - ad[j] * ad[j] * (l * e_j + d * e_perp_j);
+            }
+        }
+        acc
+    }
 }
 
 #[cfg(test)]

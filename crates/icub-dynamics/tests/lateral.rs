@@ -287,3 +287,34 @@ fn bad_parameters_name_the_field() {
     p.trunk.com_up_m = 0.0;
     assert!(LateralModel::new(p).unwrap_err().to_string().contains("trunk"));
 }
+
+/// The swing-ankle acceleration equals the second central difference of the
+/// swing-ankle position along smooth trajectories `φ(t) = φ0 + A sin(ω t + δ)`.
+#[test]
+fn swing_ankle_acceleration_is_the_second_derivative_of_its_position() {
+    let model = LateralModel::icub();
+    let mut rng = ChaCha8Rng::seed_from_u64(10_71);
+    let h = 1e-3;
+    let mut worst: f64 = 0.0;
+    for _ in 0..50 {
+        let phi0 = Vector4::from_fn(|_, _| rng.random_range(-0.4..0.4));
+        let amp = Vector4::from_fn(|_, _| rng.random_range(0.05..0.5));
+        let w = Vector4::from_fn(|_, _| rng.random_range(1.0..8.0));
+        let ph = Vector4::from_fn(|_, _| rng.random_range(0.0..6.0));
+        let t = rng.random_range(0.0..2.0);
+        let at = |t: f64| Vector4::from_fn(|i, _| phi0[i] + amp[i] * (w[i] * t + ph[i]).sin());
+        let phid = Vector4::from_fn(|i, _| amp[i] * w[i] * (w[i] * t + ph[i]).cos());
+        let phidd = Vector4::from_fn(|i, _| -amp[i] * w[i] * w[i] * (w[i] * t + ph[i]).sin());
+        // Second central difference at h and h/2, Richardson-extrapolated (error O(h^4)).
+        let d2 = |h: f64| {
+            (model.swing_ankle(&at(t + h)) - 2.0 * model.swing_ankle(&at(t)) + model.swing_ankle(&at(t - h))) / (h * h)
+        };
+        let fd = (4.0 * d2(0.5 * h) - d2(h)) / 3.0;
+        let acc = model.swing_ankle_acceleration(&at(t), &phid, &phidd);
+        let err = (acc - fd).norm() / (1.0 + fd.norm());
+        worst = worst.max(err);
+        // A wrong sign or a missing centripetal term is O(1) here.
+        assert!(err < 1e-7, "acc {acc:?} vs finite difference {fd:?}");
+    }
+    println!("lateral swing-ankle acceleration vs second difference: worst relative error {worst:.2e}");
+}

@@ -26,6 +26,7 @@ pub mod sim;
 pub mod strict;
 pub mod summary;
 pub mod sweep;
+pub mod swing_foot;
 pub mod tracking;
 
 pub use controller::{Controller, JointPd, Measurement};
