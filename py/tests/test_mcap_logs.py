@@ -166,3 +166,55 @@ def test_sigkill_leaves_a_log_readable_up_to_the_last_flush(log_walk, tmp_path):
         assert times == [k * MS for k in range(n)], topic
     assert [m["t_s"] for _, m in seen["/joint_state"]] == [k * 1e-3 for k in range(n)]
     assert all(t <= n * MS for t, _ in seen["/events"])
+
+
+@pytest.fixture(scope="session")
+def icub_sim_cli() -> Path:
+    """The `icub-sim` binary, release build (cargo reuses the build of `cargo test --release`)."""
+    cargo = shutil.which("cargo")
+    assert cargo, "cargo is needed to build icub-sim"
+    out = subprocess.run(
+        [cargo, "build", "--release", "-p", "icub-sim", "--bin", "icub-sim", "--message-format=json-render-diagnostics"],
+        cwd=REPO, check=True, stdout=subprocess.PIPE, text=True,
+    ).stdout
+    for line in out.splitlines():
+        msg = json.loads(line)
+        if msg.get("reason") == "compiler-artifact" and msg["target"]["name"] == "icub-sim" and msg.get("executable"):
+            return Path(msg["executable"])
+    raise AssertionError("cargo did not report the icub-sim executable")
+
+
+def test_sigkill_of_a_cli_run_leaves_whole_simulated_seconds(icub_sim_cli, tmp_path):
+    """`icub-sim run` unpaced (about 200x real time), killed with SIGKILL once more
+    than 3 MB are on disk: the official reader recovers every sample of the flushed
+    simulated seconds, consecutive from t = 0, and stops at the unfinished chunk."""
+    scenario = tmp_path / "long_hold.toml"
+    sc = (REPO / "crates/icub-sim/scenarios/hold_pinned.toml").read_text()
+    scenario.write_text(sc.replace('name = "hold_pinned"', 'name = "long_hold"')
+                        .replace("duration_s = 2.0", "duration_s = 72000.0"))
+    path = tmp_path / "killed.mcap"
+    proc = subprocess.Popen([str(icub_sim_cli), "run", str(scenario), "-q", "--out", str(path)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 300
+    while not path.exists() or path.stat().st_size < 3_500_000:
+        assert proc.poll() is None, f"the run ended before it was killed: {proc.stderr.read()}"
+        assert time.monotonic() < deadline, "the log did not grow"
+        time.sleep(0.002)
+    proc.kill()  # SIGKILL
+    proc.communicate()
+    assert proc.returncode == -9
+
+    seen = {t: [] for t in TOPICS}
+    error = None
+    with open(path, "rb") as f:
+        try:
+            for _, channel, message in NonSeekingReader(f).iter_messages(log_time_order=False):
+                seen[channel.topic].append(message.log_time)
+        except McapError as e:
+            error = e
+    assert error is not None, "a killed log has no end"
+    assert not seen["/summary"]
+    n = len(seen["/joint_state"])
+    assert n >= 3000 and n % 1000 == 0, f"{n} samples: whole simulated seconds, flushed at each"
+    for topic in PER_SAMPLE:
+        assert seen[topic] == [k * MS for k in range(n)], topic

@@ -139,6 +139,64 @@ fn full_and_read_only_locations_fail_before_the_run() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// A device that fills up after `room` bytes: a write that does not fit writes what
+/// fits and then fails with ENOSPC, as a real disk does. The bytes stay readable.
+#[derive(Clone)]
+struct Filling {
+    bytes: std::rc::Rc<std::cell::RefCell<std::io::Cursor<Vec<u8>>>>,
+    room: u64,
+}
+
+impl std::io::Write for Filling {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let mut c = self.bytes.borrow_mut();
+        let free = self.room.saturating_sub(c.position()) as usize;
+        if free == 0 {
+            return Err(std::io::Error::from_raw_os_error(28));
+        }
+        let n = buf.len().min(free);
+        std::io::Write::write_all(&mut *c, &buf[..n])?;
+        Ok(n)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+impl std::io::Seek for Filling {
+    fn seek(&mut self, pos: std::io::SeekFrom) -> std::io::Result<u64> {
+        self.bytes.borrow_mut().seek(pos)
+    }
+}
+
+/// The disk fills up in the middle of a run: the run stops with an error naming
+/// the simulated time and the reason, dropping the half-written log does not
+/// panic, and the bytes on the device read back up to the last flushed second.
+#[test]
+fn a_disk_filling_up_mid_run_is_an_error_and_the_log_keeps_its_flushed_seconds() {
+    let dev = Filling { bytes: Default::default(), room: 3_500_000 };
+    let mut s = Scenario::builtin("hold_pinned").unwrap();
+    s.sim.duration_s = 10.0;
+    let mut log = icub_sim::log::McapRecorder::new(std::io::BufWriter::with_capacity(1 << 16, dev.clone())).unwrap();
+    let err = s.run(None, &mut log).unwrap_err();
+    drop(log);
+    let msg = err.to_string();
+    assert!(msg.contains("writing the log failed at t = ") && msg.contains("No space left on device"), "{msg}");
+    match err {
+        icub_sim::scenario::ScenarioError::Sim(icub_sim::SimError::Recorder { t_s, .. }) => {
+            assert!(t_s > 1.0 && t_s < 5.0, "{t_s}")
+        }
+        other => panic!("{other}"),
+    }
+    let bytes = dev.bytes.borrow().get_ref().clone();
+    assert_eq!(bytes.len() as u64, dev.room, "the device is full");
+    let got = icub_sim::log::mcap::read_stream(&bytes[..]);
+    assert!(got.problem.is_some() && got.summary.is_none());
+    let n = got.samples.len();
+    assert!(n >= 1000 && n.is_multiple_of(1000), "{n} samples: the flushed seconds");
+    assert!(got.samples.iter().enumerate().all(|(k, x)| x.t_s == k as f64 * 1e-3));
+}
+
 /// The executable of the other build profile than this test's (debug when the
 /// tests run in release mode), built by a nested cargo.
 fn other_profile_binary() -> PathBuf {

@@ -33,7 +33,17 @@ def _matrices(system: Any) -> tuple[np.ndarray, np.ndarray]:
         raise ValueError(f"A: expected a square matrix, got shape {a.shape}")
     if b.ndim != 2 or b.shape[0] != a.shape[0]:
         raise ValueError(f"B: expected shape ({a.shape[0]}, m), got {b.shape}")
+    _finite("A", a)
+    _finite("B", b)
     return a, b
+
+
+def _finite(name: str, x: np.ndarray) -> None:
+    """NaN or infinity (also what ``None`` entries of an object array become) is refused by name."""
+    bad = np.argwhere(~np.isfinite(x))
+    if bad.size:
+        at = tuple(int(i) for i in bad[0])
+        raise ValueError(f"{name}{list(at)} is not finite ({x[at]})")
 
 
 def _dt(dt: Optional[float]) -> float:
@@ -69,6 +79,8 @@ def to_statespace(
         raise ValueError(f"C: expected shape (p, {n}), got {c.shape}")
     if d.shape != (c.shape[0], m):
         raise ValueError(f"D: expected shape ({c.shape[0]}, {m}), got {d.shape}")
+    _finite("C", c)
+    _finite("D", d)
     return control.StateSpace(a, b, c, d, _dt(dt))
 
 
@@ -87,4 +99,5 @@ def closed_loop(
     k = np.atleast_2d(np.asarray(K, dtype=float))
     if k.shape != (b.shape[1], a.shape[0]):
         raise ValueError(f"K: expected shape ({b.shape[1]}, {a.shape[0]}), got {k.shape}")
+    _finite("K", k)
     return to_statespace((a - b @ k, b), dt)

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import math
+import operator
 import os
 import warnings
 from collections.abc import Mapping, Sequence
@@ -74,7 +75,8 @@ def sweep_spec(spec: SweepSpecLike) -> dict[str, Any]:
     A relative ``base`` path of a TOML file stays relative to that file's folder:
     pass ``base_dir`` to :func:`sweep` when running the dict elsewhere.
     """
-    text, _ = _resolve(spec, None)
+    text, folder = _resolve(spec, None)
+    _native.sweep_count(text, folder)  # validates it (fields, distributions, base scenario)
     out: dict[str, Any] = json.loads(text)
     return out
 
@@ -284,9 +286,18 @@ def sweep(
     spec or base scenario, ``ValueError`` for a bad index, ``threads`` or
     ``chunk_size``, ``OSError`` for an unreadable file.
     """
+    # Every option is checked, also those the chosen path does not use.
+    if chunk_size is not None and operator.index(chunk_size) < 1:
+        raise ValueError(f"chunk_size: at least 1 (or None), got {chunk_size}")
+    if operator.index(retries) < 0:
+        raise ValueError(f"retries: at least 0, got {retries}")
+    if progress is not None and not callable(progress):
+        raise TypeError(f"progress: expected None or a callable(done, total), got {type(progress).__name__}")
+    if table is not None and not isinstance(table, bool):
+        raise TypeError(f"table: expected None, True or False, got {type(table).__name__}")
     spec_json, folder = _resolve(spec, base_dir)
     n = _native.sweep_count(spec_json, folder)
-    idx = list(range(n)) if indices is None else [int(i) for i in indices]
+    idx = list(range(n)) if indices is None else [operator.index(i) for i in indices]
     bad = [i for i in idx if not 0 <= i < n]
     if bad:
         raise ValueError(f"sweep: sample index {bad[0]} is outside the {n} samples")
@@ -319,5 +330,5 @@ def replay(spec: SweepSpecLike, index: int, *, base_dir: Union[str, os.PathLike[
     file) start from its folder: run the dict from that folder.
     """
     spec_json, folder = _resolve(spec, base_dir)
-    out: dict[str, Any] = json.loads(_native.sweep_sample_scenario(spec_json, folder, int(index)))
+    out: dict[str, Any] = json.loads(_native.sweep_sample_scenario(spec_json, folder, operator.index(index)))
     return out
