@@ -2,7 +2,7 @@
 //! dispatch and error mapping only; the run itself releases the GIL.
 
 use icub_sim::log::{McapRecorder, validity_name};
-use icub_sim::record::{MemoryRecorder, Outcome, Sample};
+use icub_sim::record::{LateralSample, LateralSummary, MemoryRecorder, Outcome, Sample};
 use icub_sim::scenario::{BUILTIN, Scenario, ScenarioError};
 use icub_sim::tracking::TrackingReport;
 use numpy::prelude::*;
@@ -55,7 +55,14 @@ fn six(v: &icub_dynamics::nalgebra::Vector6<f64>) -> [f64; 6] {
 ///   ``rms_error_rad`` (k, 6), ``rms_error_total_rad`` (k,), ``peak_torque_nm`` (k, 6),
 ///   ``complete`` (k,) bool; ``mean_abs_torque_nm`` (6,); ``phase_lag_s`` and
 ///   ``rms_error_lag_removed_rad`` (6,) over the last complete period, or None;
-/// - ``warnings``: a list of str (e.g. a learning gain outside its bound).
+/// - ``warnings``: a list of str (e.g. a learning gain outside its bound);
+/// - ``lateral``: None, or for a two-plane run (a ``[lateral]`` table) a dict with
+///   ``t``, ``step`` (lateral relabellings), ``phi``, ``phid``, ``phi_ref``, ``phid_ref``,
+///   ``tau`` (n, 4), ``saturated`` (n, 4), ``com`` (n, 3) world ``[x, y, z]``,
+///   ``double_support`` (n,) bool, ``feet`` (n, 2, 2) world ``(x, y)`` of the two ankles
+///   (foot 0 is the first stance foot), ``margin_x``, ``margin_y``, ``margin`` (n,) m,
+///   ``foot_pitch``, ``foot_roll`` (n,) rad, ``ankle_torque`` (n, 2), ``leg_shortening``
+///   (n, 2) m, and ``summary`` (the lateral totals).
 ///
 /// ``mcap``: also write the run's MCAP log to this path, as the ``icub-sim`` CLI
 /// does (``OSError`` if it cannot be created).
@@ -155,7 +162,68 @@ pub fn simulate<'py>(
     out.set_item("summary", sm)?;
     out.set_item("tracking", tracking_dict(py, &report.tracking)?)?;
     out.set_item("warnings", report.warnings.clone())?;
+    match &report.lateral {
+        Some(l) => out.set_item("lateral", lateral_dict(py, &rec.lateral, l)?)?,
+        None => out.set_item("lateral", py.None())?,
+    }
     Ok(out)
+}
+
+fn four(v: &icub_dynamics::nalgebra::Vector4<f64>) -> [f64; 4] {
+    [v[0], v[1], v[2], v[3]]
+}
+
+/// The lateral plane of a two-plane run (see `simulate`).
+fn lateral_dict<'py>(py: Python<'py>, s: &[LateralSample], l: &LateralSummary) -> PyResult<Bound<'py, PyDict>> {
+    let n = s.len();
+    let rows = |k: usize, f: &dyn Fn(&LateralSample) -> Vec<f64>| -> PyResult<Bound<'py, PyArray2<f64>>> {
+        PyArray1::from_vec(py, s.iter().flat_map(f).collect()).reshape([n, k])
+    };
+    let col = |f: &dyn Fn(&LateralSample) -> f64| PyArray1::from_vec(py, s.iter().map(f).collect());
+    let d = PyDict::new(py);
+    d.set_item("t", col(&|x| x.t_s))?;
+    d.set_item("step", PyArray1::from_vec(py, s.iter().map(|x| x.step as i64).collect()))?;
+    d.set_item("phi", rows(4, &|x| four(&x.phi).to_vec())?)?;
+    d.set_item("phid", rows(4, &|x| four(&x.phid).to_vec())?)?;
+    d.set_item("phi_ref", rows(4, &|x| four(&x.phi_ref).to_vec())?)?;
+    d.set_item("phid_ref", rows(4, &|x| four(&x.phid_ref).to_vec())?)?;
+    d.set_item("tau", rows(4, &|x| four(&x.tau).to_vec())?)?;
+    let sat: Vec<bool> = s.iter().flat_map(|x| x.saturated).collect();
+    d.set_item("saturated", PyArray1::from_vec(py, sat).reshape([n, 4])?)?;
+    d.set_item("com", rows(3, &|x| x.com_world_m.to_vec())?)?;
+    d.set_item("double_support", PyArray1::from_vec(py, s.iter().map(|x| x.double_support).collect()))?;
+    let feet: Vec<f64> =
+        s.iter().flat_map(|x| [x.feet_m[0][0], x.feet_m[0][1], x.feet_m[1][0], x.feet_m[1][1]]).collect();
+    d.set_item("feet", PyArray1::from_vec(py, feet).reshape([n, 2, 2])?)?;
+    d.set_item("margin_x", col(&|x| x.margin_x_m))?;
+    d.set_item("margin_y", col(&|x| x.margin_y_m))?;
+    d.set_item("margin", col(&|x| x.margin_m))?;
+    d.set_item("foot_pitch", col(&|x| x.foot_pitch_rad))?;
+    d.set_item("foot_roll", col(&|x| x.foot_roll_rad))?;
+    d.set_item("ankle_torque", rows(2, &|x| vec![x.ankle_pitch_torque_nm, x.ankle_roll_torque_nm])?)?;
+    d.set_item("leg_shortening", rows(2, &|x| x.leg_shortening_m.to_vec())?)?;
+    let sm = PyDict::new(py);
+    sm.set_item("failure", l.failure.clone())?;
+    sm.set_item("relabellings", l.relabellings)?;
+    sm.set_item("rms_error_rad", PyArray1::from_vec(py, four(&l.rms_error_rad).to_vec()))?;
+    sm.set_item("max_error_rad", PyArray1::from_vec(py, four(&l.max_error_rad).to_vec()))?;
+    sm.set_item("peak_torque_nm", PyArray1::from_vec(py, four(&l.peak_torque_nm).to_vec()))?;
+    let limits: Vec<f64> = l.torque_limit_nm.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
+    sm.set_item("torque_limit_nm", PyArray1::from_vec(py, limits))?;
+    sm.set_item("saturated_samples", l.saturated_samples.to_vec())?;
+    sm.set_item("min_margin_x_m", l.min_margin_x_m)?;
+    sm.set_item("min_margin_y_m", l.min_margin_y_m)?;
+    sm.set_item("min_margin_m", l.min_margin_m)?;
+    sm.set_item("min_margin_single_m", l.min_margin_single_m)?;
+    sm.set_item("min_margin_double_m", l.min_margin_double_m)?;
+    sm.set_item("max_foot_pitch_rad", l.max_foot_pitch_rad)?;
+    sm.set_item("max_foot_roll_rad", l.max_foot_roll_rad)?;
+    sm.set_item("peak_ankle_torque_nm", l.peak_ankle_torque_nm.to_vec())?;
+    sm.set_item("max_leg_shortening_m", l.max_leg_shortening_m.to_vec())?;
+    sm.set_item("max_com_y_error_m", l.max_com_y_error_m)?;
+    sm.set_item("rear_ankle_height_m", l.rear_ankle_height_m.to_vec())?;
+    d.set_item("summary", sm)?;
+    Ok(d)
 }
 
 /// The tracking statistics of a run as a dict of floats and arrays (see `simulate`).

@@ -26,7 +26,7 @@ def test_every_figure_or_a_clear_skip(tmp_path):
         else:
             assert "wrote" in line, line
     pngs = sorted(out.glob("*.png"))
-    per_figure = {fid: 2 if fid in ("7", "20") else 0 if fid == "walk" else 1 for fid in figures.FIGURES}  # 7b, 20b
+    per_figure = {fid: 2 if fid in ("7", "20", "planes") else 0 if fid == "walk" else 1 for fid in figures.FIGURES}  # 7b, 20b, planes x2
     expected = sum(k for fid, k in per_figure.items() if fid not in missing)
     assert len(pngs) == expected, [p.name for p in pngs]
     assert all(p.stat().st_size > 20_000 for p in pngs), "a PNG with axes, labels and curves"

@@ -73,7 +73,10 @@ fn impact_physics_on_random_touchdowns() {
             // Configuration does not jump; relabelling is an involution.
             assert!((relabel(&q_plus) - q).amax() < 1e-15);
             let involution_err = (relabel(&qd_plus) - info.qd_plus_unrelabelled).amax();
-            assert!(involution_err <= 8.0 * f64::EPSILON * info.qd_plus_unrelabelled.amax().max(1.0), "{involution_err:e}");
+            assert!(
+                involution_err <= 8.0 * f64::EPSILON * info.qd_plus_unrelabelled.amax().max(1.0),
+                "{involution_err:e}"
+            );
             assert!(
                 (model.swing_ankle(&q_plus) + info.step_m).amax() < 1e-12,
                 "new swing ankle is the old stance ankle"

@@ -164,6 +164,8 @@ pub struct LateralSample {
     pub com_world_m: [f64; 3],
     /// Both feet flat on the ground (the double support of the gait).
     pub double_support: bool,
+    /// World `(x, y)` of the two ankles (m), foot 0 being the first stance foot.
+    pub feet_m: [[f64; 2]; 2],
     /// Static-balance margins (m, positive inside): the COM's distance to the edges of
     /// the support polygon's projection on x and on y, and its signed distance to the
     /// polygon itself (2-D).
@@ -210,6 +212,9 @@ pub struct LateralSummary {
     /// and the largest lateral COM shift it would cause (m).
     pub max_leg_shortening_m: [f64; 2],
     pub max_com_y_error_m: f64,
+    /// Lowest and highest rear (swing) ankle over the ground in the double supports (m):
+    /// how well the unloaded rear foot rests on the ground.
+    pub rear_ankle_height_m: [f64; 2],
 }
 
 /// Receives a run's output as it is produced. Errors abort the run and are reported to the caller.

@@ -33,6 +33,14 @@ pub trait Reference {
     fn period_s(&self) -> Option<f64> {
         None
     }
+
+    /// Both feet are meant to be on the ground `t_step_s` into the step (a double
+    /// support): the swing foot rests behind the stance foot, unloaded (the
+    /// single-support model carries no load on it), and may touch the ground there
+    /// without counting as a fall (the simulator's `DOUBLE_SUPPORT_DEPTH_M`).
+    fn double_support(&self, _t_step_s: f64) -> bool {
+        false
+    }
 }
 
 /// A constant pose: the reference of pure regulation experiments.

@@ -379,8 +379,9 @@ impl Scenario {
         let phi0 = spec.controller.phi0_rad.map_or(shift.stance_pose(), Into::into);
         let ctrl =
             LateralLqr::design(&model, &spec.controller, phi0, sim.dt_control_s).map_err(|e| err(e.to_string()))?;
-        let plane = LateralPlane::new(model, sagittal, shift, ctrl, sim.dt_control_s, sim.saturate_torques)
-            .map_err(|e| err(format!("parameters: {e}")))?;
+        let foot = spec.swing_foot.design();
+        let plane = LateralPlane::new(model, sagittal, shift, ctrl, foot, sim.dt_control_s, sim.saturate_torques)
+            .map_err(err)?;
         Ok(Some(plane))
     }
 

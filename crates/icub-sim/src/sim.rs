@@ -279,7 +279,8 @@ pub fn simulate_with(
                 break;
             }
         }
-        if let Some(reason) = fallen(&posture, options, ground_z) {
+        let rear_contact = reference.double_support(t_step);
+        if let Some(reason) = fallen(&posture, options, ground_z, rear_contact) {
             outcome = Some(Outcome::Fell { reason });
             break;
         }
@@ -289,7 +290,7 @@ pub fn simulate_with(
         let mut first_stage = Some(qdd);
         let mut swing_start = posture.joints[5];
         for _ in 0..options.substeps {
-            match advance(model, options, &x, &tau, h, first_stage.take(), swing_start) {
+            match advance(model, options, &x, &tau, h, first_stage.take(), swing_start, rear_contact) {
                 Err(Stop::Diverged) => outcome = Some(Outcome::Diverged),
                 Err(Stop::Fell(reason)) => outcome = Some(Outcome::Fell { reason }),
                 Ok(Advance::Free(next, swing_end)) => {
@@ -422,7 +423,7 @@ fn contact_outcome(grf: Vector2<f64>, cop: Option<f64>, sole: (f64, f64), mu: f6
 
 /// A fall: COM too low, or a joint below the ground plane (the sole level).
 /// Pinned runs have no ground and cannot fall.
-fn fallen(posture: &icub_dynamics::Posture, o: &SimOptions, ground_z: f64) -> Option<String> {
+fn fallen(posture: &icub_dynamics::Posture, o: &SimOptions, ground_z: f64, rear_contact: bool) -> Option<String> {
     let com = posture.com_m;
     if o.ground {
         if com.y < o.min_com_height_m {
@@ -435,8 +436,10 @@ fn fallen(posture: &icub_dynamics::Posture, o: &SimOptions, ground_z: f64) -> Op
                 return Some(format!("{name} at height {:.4} m, below the ground", p.y));
             }
         }
-        // The swing ankle may touch the surface only by landing in front (an impact).
-        if joints[5].y < -SWING_PENETRATION_M {
+        // The swing ankle may touch the surface only by landing in front (an impact), or
+        // rest on it behind the stance foot in a double support.
+        let depth = if rear_contact { DOUBLE_SUPPORT_DEPTH_M } else { SWING_PENETRATION_M };
+        if joints[5].y < -depth {
             return Some(format!("swing ankle {:.2e} m below the ground at x = {:.4} m", -joints[5].y, joints[5].x));
         }
     }
@@ -449,6 +452,11 @@ pub const RUNAWAY_STATE: f64 = 1e6;
 
 /// How far the swing ankle may sink below the surface before it counts as a fall (m).
 pub const SWING_PENETRATION_M: f64 = 1e-6;
+
+/// In a double support ([`Reference::double_support`]) the rear foot rests on the
+/// ground; the model has no contact force there, so it may sink this far (m) before
+/// the run counts as a fall. A resting foot goes microns deep.
+pub const DOUBLE_SUPPORT_DEPTH_M: f64 = 1e-3;
 
 enum Advance {
     /// The state after the substep and its swing-ankle position.
@@ -490,6 +498,7 @@ fn integrate(
 
 /// Integrates one substep from `x0` (swing ankle at `p0`), stopping at the switching
 /// surface if it is crossed.
+#[allow(clippy::too_many_arguments)]
 fn advance(
     model: &Model,
     o: &SimOptions,
@@ -498,6 +507,7 @@ fn advance(
     h: f64,
     first_stage: Option<Vector6<f64>>,
     p0: Vector2<f64>,
+    rear_contact: bool,
 ) -> Result<Advance, Stop> {
     let x1 = integrate(model, o.integrator, x0, tau, h, first_stage).ok_or(Stop::Diverged)?;
     let p1 = model.swing_ankle(&x1.q);
@@ -506,6 +516,8 @@ fn advance(
     }
     match guard(p0, p1) {
         Guard::Clear => Ok(Advance::Free(x1, p1)),
+        // The rear foot resting on the ground in a double support.
+        Guard::BehindStance if rear_contact => Ok(Advance::Free(x1, p1)),
         Guard::BehindStance => Err(Stop::Fell(format!(
             "swing ankle reached the ground at x = {:.4} m, not in front of the stance ankle",
             p1.x

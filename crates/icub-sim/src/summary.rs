@@ -169,6 +169,12 @@ pub fn lateral_summary(l: &LateralSummary) -> String {
         mm(l.min_margin_single_m),
         mm(l.min_margin_double_m)
     );
+    let _ = writeln!(
+        out,
+        "double support: the unloaded rear ankle stays {:.3} to {:.3} mm over the ground",
+        mm(l.rear_ankle_height_m[0]),
+        mm(l.rear_ankle_height_m[1])
+    );
     let limit = l.ankle_torque_limit_nm.map_or("none".to_string(), |v| format!("{v:.1}"));
     let _ = writeln!(
         out,

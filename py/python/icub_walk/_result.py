@@ -74,6 +74,17 @@ class SimResult:
             (6,); ``phase_lag_s`` (6,), the delay of ``q`` behind ``q_ref`` over the
             last complete period, and ``rms_error_lag_removed_rad`` (6,), or None.
         warnings: things the run reported (e.g. a learning gain outside its bound).
+        lateral: for a two-plane run (a scenario with a ``[lateral]`` table, e.g.
+            ``static_walk_both_planes``), a dict of the lateral plane, one row per
+            sample: ``phi``, ``phid``, ``phi_ref``, ``phid_ref``, ``tau`` (n, 4) in the
+            order of :data:`icub_walk.LATERAL_JOINT_NAMES`, ``saturated`` (n, 4),
+            ``com`` (n, 3) world ``[x, y, z]`` m, ``double_support`` (n,) bool,
+            ``feet`` (n, 2, 2) world ``(x, y)`` of both ankles (foot 0: the first stance foot),
+            ``margin_x``, ``margin_y``, ``margin`` (n,) COM margins over the support
+            polygon m, ``foot_pitch``, ``foot_roll`` (n,) swing foot from level rad,
+            ``ankle_torque`` (n, 2) N m, ``leg_shortening`` (n, 2) m, ``step`` (n,)
+            lateral relabellings, ``summary`` (the totals); None otherwise and when
+            read from a log.
         problem: why reading a log stopped early (a truncated or corrupt file);
             None for a complete run.
 
@@ -98,6 +109,7 @@ class SimResult:
     summary: Optional[dict[str, Any]] = None
     tracking: Optional[dict[str, Any]] = None
     warnings: list[str] = field(default_factory=list)
+    lateral: Optional[dict[str, Any]] = None
     problem: Optional[str] = None
 
     @classmethod

@@ -454,6 +454,92 @@ def walk_animation(runs: Runs, out: Path, fps: float = 20.0, max_frames: Optiona
 
 
 #: Figure id -> (function, scenarios it needs).
+LATERAL_LABELS = ("stance ankle roll φ1", "stance hip roll φ2", "torso roll φ3", "swing hip roll φ4")
+
+
+def fig_planes(runs: Runs, out: Path) -> list[Path]:
+    """The static walk in both planes (static_walk_both_planes): the lateral loop's
+    tracking and torques, and the COM over the support polygon seen from above."""
+    r = runs("static_walk_both_planes")
+    lat = r.lateral
+    if lat is None:
+        raise ScenarioMissing("static_walk_both_planes has no lateral plane")
+    plt = _plt()
+    sm = lat["summary"]
+    limits = sm["torque_limit_nm"]
+    fig, axes = plt.subplots(4, 2, figsize=(11, 10), sharex=True)
+    fig.suptitle(_title("Lateral plane of the static walk: weight shift tracked by the observer + integral LQR\n"
+                        "(static_walk_both_planes; shaded: double support, dotted: touchdowns)", r))
+    ds = lat["double_support"]
+    edges = np.flatnonzero(np.diff(np.r_[0, ds.astype(int), 0]))
+    for j in range(4):
+        a, b = axes[j, 0], axes[j, 1]
+        a.plot(lat["t"], lat["phi_ref"][:, j], "r:", lw=1.6, label="reference")
+        a.plot(lat["t"], lat["phi"][:, j], "b-", lw=1.0, label="actual")
+        a.set_ylabel("angle (rad)")
+        a.set_title(LATERAL_LABELS[j] + " (current lateral labelling)", fontsize=10)
+        b.plot(lat["t"], lat["tau"][:, j], "b-", lw=1.0, label="applied torque")
+        if np.isfinite(limits[j]):
+            b.axhline(limits[j], color="r", lw=0.8, ls="--", label="iCub limit")
+            b.axhline(-limits[j], color="r", lw=0.8, ls="--")
+        b.set_ylabel("torque (N m)")
+        b.set_title(f"{LATERAL_LABELS[j]}: peak {sm['peak_torque_nm'][j]:.1f} N m", fontsize=10)
+        for ax in (a, b):
+            ax.grid(True, alpha=0.3)
+            for k0, k1 in zip(edges[::2], edges[1::2]):
+                ax.axvspan(lat["t"][k0], lat["t"][k1 - 1], color="0.9", lw=0)
+            _mark_impacts(ax, r)
+    axes[0, 0].legend(loc="best", fontsize=8)
+    axes[0, 1].legend(loc="best", fontsize=8)
+    for ax in axes[-1]:
+        ax.set_xlabel("time (s)")
+    paths = [_save(fig, out / "planes_lateral_tracking.png")]
+
+    fig, (top, mar) = plt.subplots(2, 1, figsize=(11, 9), gridspec_kw={"height_ratios": [1.3, 1]})
+    fig.suptitle(_title("COM over the support polygon in both planes (static_walk_both_planes)", r))
+    com = lat["com"]
+    params = Model().params
+    foot = params["foot"]
+    from . import LateralModel
+
+    lfoot = LateralModel().params["foot"]
+    # Every foot placement: where each ankle rests when the step (sagittal) begins.
+    feet = lat["feet"]
+    starts = np.r_[0, np.flatnonzero(np.diff(r.step)) + 1, r.n - 1]
+    drawn: list[tuple[float, float]] = []
+    for k in starts:
+        for f in (0, 1):
+            x0, y0 = feet[k, f]
+            if any(abs(x0 - a) < 1e-3 and abs(y0 - b) < 1e-3 for a, b in drawn):
+                continue
+            drawn.append((x0, y0))
+            out_sign = 1.0 if y0 >= feet[k, 1 - f, 1] else -1.0
+            xs = [x0 - foot["sole_back_m"], x0 + foot["sole_front_m"]]
+            ys = sorted([y0 - out_sign * lfoot["sole_inner_m"], y0 + out_sign * lfoot["sole_outer_m"]])
+            top.fill([xs[0], xs[1], xs[1], xs[0]], [ys[0], ys[0], ys[1], ys[1]], color="0.85", ec="0.4", lw=0.8)
+            top.plot([x0], [y0], "k+", ms=6)
+    top.plot(com[:, 0], com[:, 1], "b-", lw=1.2, label="COM ground projection")
+    top.plot(com[ds, 0], com[ds, 1], "m.", ms=1.5, label="in double support")
+    top.set_xlabel("x forward (m)")
+    top.set_ylabel("y lateral (m)")
+    top.set_aspect("equal")
+    top.grid(True, alpha=0.3)
+    top.legend(loc="best", fontsize=8)
+    mar.plot(lat["t"], 1e3 * lat["margin_x"], label=f"x (sagittal), min {1e3 * sm['min_margin_x_m']:.1f} mm")
+    mar.plot(lat["t"], 1e3 * lat["margin_y"], label=f"y (lateral), min {1e3 * sm['min_margin_y_m']:.1f} mm")
+    mar.plot(lat["t"], 1e3 * lat["margin"], "k-", lw=1.2, label=f"polygon, min {1e3 * sm['min_margin_m']:.1f} mm")
+    mar.axhline(0.0, color="r", lw=0.8, ls="--")
+    for k0, k1 in zip(edges[::2], edges[1::2]):
+        mar.axvspan(lat["t"][k0], lat["t"][k1 - 1], color="0.9", lw=0)
+    _mark_impacts(mar, r)
+    mar.set_xlabel("time (s)")
+    mar.set_ylabel("static-balance margin (mm)")
+    mar.grid(True, alpha=0.3)
+    mar.legend(loc="best", fontsize=8)
+    paths.append(_save(fig, out / "planes_support.png"))
+    return paths
+
+
 FIGURES: dict[str, tuple[Callable[..., list[Path]], tuple[str, ...]]] = {
     "7": (fig07, ("static_step_lqr", "static_walk_lqr")),
     "11": (fig11, ("static_step_lqr",)),
@@ -469,6 +555,7 @@ FIGURES: dict[str, tuple[Callable[..., list[Path]], tuple[str, ...]]] = {
     "21": (fig21, ("human_pd_rc",)),
     "22": (fig22, ("human_pd", "human_pd_smoothed")),
     "23": (fig23, ("human_pd_smoothed", "human_pd")),
+    "planes": (fig_planes, ("static_walk_both_planes",)),
     "walk": (walk_animation, ("walk_pd",)),
 }
 

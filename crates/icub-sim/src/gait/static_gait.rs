@@ -138,7 +138,7 @@ impl Timing {
 
 /// Options of the static gait (SI units, rad). `Default` is the report's gait:
 /// Table 2 timing, linear interpolation, no clearance, no landing depth.
-#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Deserialize, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct StaticGaitParams {
     pub timing: Timing,
@@ -154,6 +154,25 @@ pub struct StaticGaitParams {
     /// the lateral plane shifts the weight onto the stance foot (report 7.4;
     /// [`crate::lateral`]). Default 0 (the report's gait lifts at once).
     pub double_support_s: f64,
+    /// In the double support the rear ankle moves to this height over the ground
+    /// (m, 0 to 0.01; default 1 mm, about Table 1's set point 1, 1.1 mm): the
+    /// single-support model carries no load on the rear foot, so it rests on the
+    /// ground unloaded, and a margin keeps tracking errors from pressing it through.
+    pub double_support_lift_m: f64,
+}
+
+impl Default for StaticGaitParams {
+    fn default() -> Self {
+        StaticGaitParams {
+            timing: Timing::default(),
+            interpolation: Interpolation::default(),
+            clearance_rad: 0.0,
+            landing_depth_m: 0.0,
+            start_from_measured: false,
+            double_support_s: 0.0,
+            double_support_lift_m: 1e-3,
+        }
+    }
 }
 
 impl StaticGaitParams {
@@ -176,6 +195,14 @@ impl StaticGaitParams {
         let d = self.landing_depth_m;
         if !(d.is_finite() && (0.0..=0.05).contains(&d)) {
             return Err(GaitError::InvalidParameter { field: "landing_depth_m", value: d, expected: "0 <= d <= 0.05" });
+        }
+        let lift = self.double_support_lift_m;
+        if !(lift.is_finite() && (0.0..=0.01).contains(&lift)) {
+            return Err(GaitError::InvalidParameter {
+                field: "double_support_lift_m",
+                value: lift,
+                expected: "0 <= lift <= 0.01 m",
+            });
         }
         let ds = self.double_support_s;
         if !(ds.is_finite() && (0.0..=60.0).contains(&ds)) {
@@ -210,6 +237,8 @@ pub struct StaticGait {
     chain_start: Vector6<f64>,
     /// The current step's set points.
     points: [Vector6<f64>; 13],
+    /// Where the current step's double support starts (set point 1 before the lift).
+    ds_start: Vector6<f64>,
 }
 
 impl StaticGait {
@@ -234,6 +263,7 @@ impl StaticGait {
             touchdown: None,
             chain_start: Vector6::zeros(),
             points: table,
+            ds_start: table[0],
         };
         // The touchdown: the first ground crossing of the last transition (bisection on time).
         let z = |g: &StaticGait, t: f64| model.swing_ankle(&g.sample_at(t).q).y;
@@ -351,6 +381,33 @@ impl StaticGait {
     }
 }
 
+/// `q` with the swing hip and knee moved so that the swing ankle is `height_m` above
+/// the ground at the same `x` (Newton on the 2 × 2 swing-leg Jacobian; the other joints
+/// keep their angles).
+fn lift_rear_ankle(model: &Model, q: &Vector6<f64>, height_m: f64) -> Result<Vector6<f64>, GaitError> {
+    let target = icub_dynamics::nalgebra::Vector2::new(model.swing_ankle(q).x, height_m);
+    let mut out = *q;
+    for _ in 0..20 {
+        let err = target - model.swing_ankle(&out);
+        if err.amax() < 1e-12 {
+            return Ok(out);
+        }
+        let j = model.swing_ankle_jacobian(&out).fixed_view::<2, 2>(0, 4).into_owned();
+        let step = j.try_inverse().map(|ji| ji * err).ok_or(GaitError::InvalidParameter {
+            field: "double_support_lift_m",
+            value: height_m,
+            expected: "a pose whose swing hip and knee can move the ankle (the swing leg is straight)",
+        })?;
+        out[4] += step[0];
+        out[5] += step[1];
+    }
+    Err(GaitError::InvalidParameter {
+        field: "double_support_lift_m",
+        value: height_m,
+        expected: "a height the swing leg reaches from the step's start pose",
+    })
+}
+
 /// Table 1 as joint vectors (rad).
 pub fn table1() -> [Vector6<f64>; 13] {
     TABLE1_RAD.map(Vector6::from)
@@ -386,9 +443,13 @@ fn prolong_to_height(
 }
 
 impl Reference for StaticGait {
+    fn double_support(&self, t_step_s: f64) -> bool {
+        t_step_s < self.params.double_support_s
+    }
+
     /// Step 0 starts at set point 1; step `k > 0` at `relabel(q_td)`; either at the
     /// measured `q` with `start_from_measured` (module docs). The rates are not used.
-    fn begin_step(&mut self, _: &Model, step: usize, q: &Vector6<f64>, _: &Vector6<f64>) -> Result<(), GaitError> {
+    fn begin_step(&mut self, model: &Model, step: usize, q: &Vector6<f64>, _: &Vector6<f64>) -> Result<(), GaitError> {
         self.points = self.table;
         if self.params.start_from_measured {
             if let Some(i) = q.iter().position(|v| !v.is_finite()) {
@@ -398,15 +459,26 @@ impl Reference for StaticGait {
         } else if step > 0 {
             self.points[0] = self.chain_start;
         }
+        self.ds_start = self.points[0];
+        if self.params.double_support_s > 0.0 {
+            self.points[0] = lift_rear_ankle(model, &self.points[0], self.params.double_support_lift_m)?;
+        }
         Ok(())
     }
 
-    /// Set point 1 for the first `double_support_s`, then the table from its start.
+    /// In the first `double_support_s`, from the step's start pose to set point 1 with the
+    /// rear ankle lifted to `double_support_lift_m` (quintic); then the table from set point 1.
     fn sample(&self, t_step_s: f64) -> Result<RefSample, GaitError> {
         if !t_step_s.is_finite() {
             return Err(GaitError::InvalidParameter { field: "t_step_s", value: t_step_s, expected: "finite" });
         }
-        Ok(self.sample_at(t_step_s - self.params.double_support_s))
+        let d = self.params.double_support_s;
+        if d > 0.0 && t_step_s < d {
+            let (w, dw, ddw) = smoothstep((t_step_s / d).max(0.0));
+            let delta = self.points[0] - self.ds_start;
+            return Ok(RefSample { q: self.ds_start + w * delta, qd: (dw / d) * delta, qdd: (ddw / (d * d)) * delta });
+        }
+        Ok(self.sample_at(t_step_s - d))
     }
 }
 

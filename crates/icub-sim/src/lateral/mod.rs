@@ -20,6 +20,8 @@ use std::path::{Path, PathBuf};
 use icub_dynamics::{LateralModel, LateralParams};
 use serde::{Deserialize, Serialize};
 
+use crate::swing_foot::SwingFootDesign;
+
 pub use lqr::{LateralDesignError, LateralLqr, LateralLqrParams};
 pub use plane::LateralPlane;
 pub use weight_shift::{LateralRef, WeightShift, WeightShiftError, parallel_legs};
@@ -34,11 +36,41 @@ pub struct LateralSpec {
     /// of the stance sole's centre (m). Default 0.
     pub com_offset_m: f64,
     pub controller: LateralLqrParams,
+    /// The swing-foot level loops of both planes ([`crate::swing_foot`]).
+    pub swing_foot: SwingFootSpec,
+}
+
+/// The `[lateral.swing_foot]` table: the design of both swing-ankle loops.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SwingFootSpec {
+    /// Closed-loop natural frequency (rad/s). Default 60 ([`SwingFootDesign::default`]).
+    pub wn_rad_s: f64,
+    /// Damping ratio. Default 1.
+    pub zeta: f64,
+}
+
+impl Default for SwingFootSpec {
+    fn default() -> Self {
+        let d = SwingFootDesign::default();
+        SwingFootSpec { wn_rad_s: d.wn_rad_s, zeta: d.zeta }
+    }
+}
+
+impl SwingFootSpec {
+    pub fn design(&self) -> SwingFootDesign {
+        SwingFootDesign { wn_rad_s: self.wn_rad_s, zeta: self.zeta, ..SwingFootDesign::default() }
+    }
 }
 
 impl Default for LateralSpec {
     fn default() -> Self {
-        LateralSpec { params: "icub".into(), com_offset_m: 0.0, controller: LateralLqrParams::default() }
+        LateralSpec {
+            params: "icub".into(),
+            com_offset_m: 0.0,
+            controller: LateralLqrParams::default(),
+            swing_foot: SwingFootSpec::default(),
+        }
     }
 }
 

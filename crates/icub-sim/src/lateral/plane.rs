@@ -23,6 +23,7 @@ use crate::lateral::support::{Footprint, Margins, Sole, margins};
 use crate::lateral::weight_shift::WeightShift;
 use crate::record::{ImpactEvent, LateralSample, LateralSummary, Outcome, Recorder, Sample};
 use crate::sim::{Companion, RUNAWAY_STATE};
+use crate::swing_foot::{BaseMotion, FootBody, FootState, SwingFootDesign, SwingFootLoop};
 
 /// The lateral co-simulation; build with [`LateralPlane::new`].
 pub struct LateralPlane {
@@ -45,6 +46,9 @@ pub struct LateralPlane {
     y_sign: f64,
     lateral_step: usize,
     relabelled_in: Option<usize>,
+    /// The swing foot's pitch (sagittal) and roll (lateral) level loops.
+    pitch_loop: SwingFootLoop,
+    roll_loop: SwingFootLoop,
     stats: Stats,
 }
 
@@ -62,6 +66,9 @@ struct Stats {
     min_double: f64,
     max_shortening: [f64; 2],
     max_com_y_error: f64,
+    rear_ankle: [f64; 2],
+    max_foot: [f64; 2],
+    peak_ankle: [f64; 2],
     failure: Option<String>,
 }
 
@@ -69,18 +76,35 @@ const LEG_DELTA_M: f64 = 1e-3;
 
 impl LateralPlane {
     /// The lateral plane of a walk on the sagittal `sagittal` model, starting upright
-    /// at rest (`phi = 0`, COM midway between the feet), at control period `dt_s`.
+    /// at rest (`phi = 0`, COM midway between the feet), at control period `dt_s`,
+    /// with the swing-foot loops of `foot` (its `dt_s` and torque limits are set here).
     pub fn new(
         model: LateralModel,
         sagittal: &Model,
         shift: WeightShift,
         ctrl: LateralLqr,
+        foot: SwingFootDesign,
         dt_s: f64,
         saturate: bool,
-    ) -> Result<Self, icub_dynamics::ParamError> {
+    ) -> Result<Self, String> {
         let mut short = model.params().clone();
         short.leg.length_m -= LEG_DELTA_M;
-        let short_legs = LateralModel::new(short)?;
+        let short_legs = LateralModel::new(short).map_err(|e| format!("parameters: {e}"))?;
+        let foot_err = |e: crate::swing_foot::SwingFootError| format!("swing foot: {e}");
+        let pitch_design = SwingFootDesign {
+            dt_s,
+            torque_limit_nm: sagittal.params().joints.torque_limit_nm.stance_ankle.unwrap_or(f64::INFINITY),
+            ..foot
+        };
+        let roll_design = SwingFootDesign {
+            dt_s,
+            torque_limit_nm: model.params().joints.torque_limit_nm.swing_ankle_roll.unwrap_or(f64::INFINITY),
+            ..foot
+        };
+        let pitch_loop = SwingFootLoop::new(FootBody::sagittal(sagittal.params()).map_err(foot_err)?, pitch_design)
+            .map_err(foot_err)?;
+        let roll_loop = SwingFootLoop::new(FootBody::lateral_swing(model.params()).map_err(foot_err)?, roll_design)
+            .map_err(foot_err)?;
         let p: &LateralParams = model.params();
         let tl = p.joints.torque_limit_nm;
         let sf = &sagittal.params().foot;
@@ -97,6 +121,7 @@ impl LateralPlane {
             min_polygon: f64::INFINITY,
             min_single: f64::INFINITY,
             min_double: f64::INFINITY,
+            rear_ankle: [f64::INFINITY, f64::NEG_INFINITY],
             ..Stats::default()
         };
         Ok(LateralPlane {
@@ -116,6 +141,8 @@ impl LateralPlane {
             y_sign: 1.0,
             lateral_step: 0,
             relabelled_in: None,
+            pitch_loop,
+            roll_loop,
             stats,
         })
     }
@@ -138,18 +165,52 @@ impl LateralPlane {
             min_margin_m: s.min_polygon,
             min_margin_single_m: s.min_single,
             min_margin_double_m: s.min_double,
-            max_foot_pitch_rad: 0.0,
-            max_foot_roll_rad: 0.0,
-            peak_ankle_torque_nm: [0.0; 2],
+            max_foot_pitch_rad: s.max_foot[0],
+            max_foot_roll_rad: s.max_foot[1],
+            peak_ankle_torque_nm: s.peak_ankle,
             ankle_torque_limit_nm: self.model.params().joints.torque_limit_nm.swing_ankle_roll,
             max_leg_shortening_m: s.max_shortening,
             max_com_y_error_m: s.max_com_y_error,
+            rear_ankle_height_m: s.rear_ankle,
         }
     }
 
     /// The weight shift this plane follows.
     pub fn weight_shift(&self) -> &WeightShift {
         &self.shift
+    }
+
+    /// One period of both swing-foot loops from the two planes' swing-ankle motion.
+    fn feet(
+        &mut self,
+        s: &Sample,
+        tau: &Vector4<f64>,
+    ) -> Result<(crate::swing_foot::FootSample, crate::swing_foot::FootSample), String> {
+        let sag = &self.sagittal;
+        let qdd = sag.forward_dynamics(&s.q, &s.qd, &s.tau).map_err(|e| format!("swing foot pitch: {e}"))?;
+        let tree = sag.tree();
+        let (a, ad) = (tree.trig(&s.q).a, tree.abs_rates(&s.qd));
+        let add = tree.map(&qdd);
+        let pitch = BaseMotion {
+            ankle_acc_m_s2: sag.swing_ankle_acceleration(&s.q, &s.qd, &qdd),
+            shank_angle_rad: a[5],
+            shank_rate_rad_s: ad[5],
+            shank_acc_rad_s2: add[5],
+        };
+        let lat = &self.model;
+        let phidd = lat.forward_dynamics(&self.phi, &self.phid, tau).map_err(|e| format!("swing foot roll: {e}"))?;
+        let lt = lat.tree();
+        let (b, bd) = (lt.trig(&self.phi).a, lt.abs_rates(&self.phid));
+        let bdd = lt.map(&phidd);
+        let roll = BaseMotion {
+            ankle_acc_m_s2: lat.swing_ankle_acceleration(&self.phi, &self.phid, &phidd),
+            shank_angle_rad: b[3],
+            shank_rate_rad_s: bd[3],
+            shank_acc_rad_s2: bdd[3],
+        };
+        let fp = self.pitch_loop.step(&pitch).map_err(|e| format!("swing foot pitch: {e}"))?;
+        let fr = self.roll_loop.step(&roll).map_err(|e| format!("swing foot roll: {e}"))?;
+        Ok((fp, fr))
     }
 
     /// Changes the lateral stance leg (mid double support).
@@ -164,8 +225,14 @@ impl LateralPlane {
         self.lateral_step += 1;
     }
 
-    /// The feet on the ground and the COM margins over them.
-    fn support(&self, s: &Sample, lateral_swing_y: f64, com_xy: Vector2<f64>, double: bool) -> Margins {
+    /// The two ankles in the world (foot 0 first) and the COM margins over the feet on the ground.
+    fn support(
+        &self,
+        s: &Sample,
+        lateral_swing_y: f64,
+        com_xy: Vector2<f64>,
+        double: bool,
+    ) -> ([Vector2<f64>; 2], Margins) {
         // Feet by identity: foot 0 is the first stance foot of both planes.
         let sag_stance = s.step % 2;
         let lat_stance = self.lateral_step % 2;
@@ -180,7 +247,8 @@ impl LateralPlane {
         let f0 = Footprint { ankle_m: p0, outward_y: out0 };
         let f1 = Footprint { ankle_m: p1, outward_y: -out0 };
         let stance = if sag_stance == 0 { f0 } else { f1 };
-        if double { margins(&[f0, f1], &self.sole, com_xy) } else { margins(&[stance], &self.sole, com_xy) }
+        let m = if double { margins(&[f0, f1], &self.sole, com_xy) } else { margins(&[stance], &self.sole, com_xy) };
+        ([p0, p1], m)
     }
 }
 
@@ -221,7 +289,7 @@ impl Companion for LateralPlane {
         let com_lat = posture.com_m;
         let com_world = [s.com_world_m.x + self.feet_offset_x_m, self.stance_y_m + self.y_sign * com_lat.x, com_lat.y];
         let double = self.shift.in_double_support(s.t_step_s);
-        let m = self.support(s, posture.joints[4].x, Vector2::new(com_world[0], com_world[1]), double);
+        let (feet, m) = self.support(s, posture.joints[4].x, Vector2::new(com_world[0], com_world[1]), double);
 
         // The decoupling: the legs' vertical extent in the sagittal plane against the
         // lateral model's straight legs, and the first-order lateral COM shift it causes.
@@ -231,6 +299,21 @@ impl Companion for LateralPlane {
         let sensitivity = (self.short_legs.com(&self.phi).x - com_lat.x) / LEG_DELTA_M;
         let com_y_error = (sensitivity * shortening[0]).abs();
 
+        // The swing-foot loops, on each plane's swing-ankle motion. On the ground (double
+        // support) the sole is flat: the foot is held level and the loop starts from there.
+        let (pitch, roll) = if double {
+            let level = FootState::default();
+            self.pitch_loop.reset(level).and_then(|_| self.roll_loop.reset(level)).map_err(std::io::Error::other)?;
+            (None, None)
+        } else {
+            match self.feet(s, &tau) {
+                Ok(v) => (Some(v.0), Some(v.1)),
+                Err(reason) => {
+                    self.stats.failure = Some(reason.clone());
+                    return Ok(Some(Outcome::LateralFailed { reason }));
+                }
+            }
+        };
         let sample = LateralSample {
             t_s: s.t_s,
             step: self.lateral_step,
@@ -242,13 +325,14 @@ impl Companion for LateralPlane {
             saturated,
             com_world_m: com_world,
             double_support: double,
+            feet_m: [[feet[0].x, feet[0].y], [feet[1].x, feet[1].y]],
             margin_x_m: m.x_m,
             margin_y_m: m.y_m,
             margin_m: m.polygon_m,
-            foot_pitch_rad: 0.0,
-            foot_roll_rad: 0.0,
-            ankle_pitch_torque_nm: 0.0,
-            ankle_roll_torque_nm: 0.0,
+            foot_pitch_rad: pitch.map_or(0.0, |f| f.angle_from_level_rad),
+            foot_roll_rad: roll.map_or(0.0, |f| f.angle_from_level_rad),
+            ankle_pitch_torque_nm: pitch.map_or(0.0, |f| f.torque_nm),
+            ankle_roll_torque_nm: roll.map_or(0.0, |f| f.torque_nm),
             leg_shortening_m: shortening,
         };
         recorder.lateral(&sample)?;
@@ -267,6 +351,8 @@ impl Companion for LateralPlane {
         st.min_polygon = st.min_polygon.min(m.polygon_m);
         if double {
             st.min_double = st.min_double.min(m.polygon_m);
+            let z = joints[5].y;
+            st.rear_ankle = [st.rear_ankle[0].min(z), st.rear_ankle[1].max(z)];
         } else {
             st.min_single = st.min_single.min(m.polygon_m);
         }
@@ -274,6 +360,12 @@ impl Companion for LateralPlane {
             *m = m.max(v);
         }
         st.max_com_y_error = st.max_com_y_error.max(com_y_error);
+        for (k, f) in [pitch, roll].into_iter().enumerate() {
+            if let Some(f) = f {
+                st.max_foot[k] = st.max_foot[k].max(f.angle_from_level_rad.abs());
+                st.peak_ankle[k] = st.peak_ankle[k].max(f.torque_nm.abs());
+            }
+        }
 
         // Integrate the lateral plant over the period under the held torque.
         let model = &self.model;

@@ -7,7 +7,7 @@
 //! | [`TOPIC_LATERAL_JOINT_STATE`] | `t_s`, `step` (lateral relabellings), `phi_rad[4]`, `phid_rad_s[4]` |
 //! | [`TOPIC_LATERAL_REFERENCE`] | `t_s`, `phi_ref_rad[4]`, `phid_ref_rad_s[4]` |
 //! | [`TOPIC_LATERAL_TORQUE`] | `t_s`, `tau_nm[4]`, `saturated[4]` |
-//! | [`TOPIC_SUPPORT`] | `t_s`, `double_support`, `com_m{x,y,z}` (world), `margin_x_m`, `margin_y_m`, `margin_m`, `leg_shortening_m[2]` |
+//! | [`TOPIC_SUPPORT`] | `t_s`, `double_support`, `feet_m[2][2]` (ankles, world), `com_m{x,y,z}` (world), `margin_x_m`, `margin_y_m`, `margin_m`, `leg_shortening_m[2]` |
 //! | [`TOPIC_SWING_FOOT`] | `t_s`, `pitch_rad`, `roll_rad` (from level), `pitch_torque_nm`, `roll_torque_nm` |
 //! | [`TOPIC_LATERAL_SUMMARY`] | the [`LateralSummary`] |
 //!
@@ -70,6 +70,8 @@ pub struct PointMsg {
 pub struct SupportMsg {
     pub t_s: f64,
     pub double_support: bool,
+    /// World `(x, y)` of the two ankles (m), foot 0 being the first stance foot.
+    pub feet_m: [[f64; 2]; 2],
     pub com_m: PointMsg,
     pub margin_x_m: f64,
     pub margin_y_m: f64,
@@ -108,6 +110,7 @@ pub struct LateralSummaryMsg {
     pub ankle_torque_limit_nm: Option<f64>,
     pub max_leg_shortening_m: [f64; 2],
     pub max_com_y_error_m: f64,
+    pub rear_ankle_height_m: [Option<f64>; 2],
 }
 
 fn finite(v: f64) -> Option<f64> {
@@ -138,6 +141,7 @@ impl SupportMsg {
         SupportMsg {
             t_s: s.t_s,
             double_support: s.double_support,
+            feet_m: s.feet_m,
             com_m: PointMsg { x, y, z },
             margin_x_m: s.margin_x_m,
             margin_y_m: s.margin_y_m,
@@ -181,6 +185,7 @@ impl LateralSummaryMsg {
             ankle_torque_limit_nm: s.ankle_torque_limit_nm,
             max_leg_shortening_m: s.max_leg_shortening_m,
             max_com_y_error_m: s.max_com_y_error_m,
+            rear_ankle_height_m: s.rear_ankle_height_m.map(finite),
         }
     }
 }
@@ -232,6 +237,9 @@ pub fn lateral_schema(topic: &str) -> Option<serde_json::Value> {
         TOPIC_SUPPORT => (
             "Whole-robot COM over the support polygon (stance sole, or both soles' hull in double support)",
             json!({"t_s": t, "double_support": {"type": "boolean", "description": "both feet on the ground"},
+                   "feet_m": {"type": "array", "minItems": 2, "maxItems": 2,
+                              "items": {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2},
+                              "description": "world (x, y) of the two ankles (m); foot 0 is the first stance foot"},
                    "com_m": {"type": "object", "description": "COM in the world (m): x sagittal, y and z lateral",
                              "properties": {"x": num("forward (m)"), "y": num("lateral (m)"), "z": num("up (m)")},
                              "required": ["x", "y", "z"]},
@@ -240,7 +248,16 @@ pub fn lateral_schema(topic: &str) -> Option<serde_json::Value> {
                    "margin_m": num("signed distance to the polygon (m, positive inside)"),
                    "leg_shortening_m": {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2,
                        "description": "lateral leg length minus the sagittal vertical extent, stance and swing leg (m)"}}),
-            vec!["t_s", "double_support", "com_m", "margin_x_m", "margin_y_m", "margin_m", "leg_shortening_m"],
+            vec![
+                "t_s",
+                "double_support",
+                "feet_m",
+                "com_m",
+                "margin_x_m",
+                "margin_y_m",
+                "margin_m",
+                "leg_shortening_m",
+            ],
         ),
         TOPIC_SWING_FOOT => (
             "Swing foot angles from level and the swing-ankle loop torques",
@@ -268,6 +285,8 @@ pub fn lateral_schema(topic: &str) -> Option<serde_json::Value> {
                 "ankle_torque_limit_nm": {"type": ["number", "null"]},
                 "max_leg_shortening_m": {"type": "array", "items": {"type": "number"}},
                 "max_com_y_error_m": num("largest first-order lateral COM error of the decoupling (m)"),
+                "rear_ankle_height_m": {"type": "array", "items": {"type": ["number", "null"]},
+                    "description": "lowest and highest rear ankle over the ground in the double supports (m)"},
             }),
             vec!["samples", "min_margin_m"],
         ),
