@@ -43,12 +43,23 @@ def test_lateral_arrays_and_totals(run):
 def test_the_log_holds_both_planes(run):
     r, path = run
     reader = pytest.importorskip("mcap.reader")
+    jsonschema = pytest.importorskip("jsonschema")
     counts: dict[str, int] = {}
+    validators: dict[str, object] = {}
     last_support = None
     summary = None
     with open(path, "rb") as f:
-        for _, channel, message in reader.make_reader(f).iter_messages():
+        for schema, channel, message in reader.make_reader(f).iter_messages():
             counts[channel.topic] = counts.get(channel.topic, 0) + 1
+            if channel.topic.startswith(("/lateral", "/support", "/swing_foot")):
+                # Every lateral message against its JSON Schema, 1 in 100 samples (jsonschema is slow).
+                if channel.topic not in validators:
+                    assert schema.encoding == "jsonschema" and channel.message_encoding == "json"
+                    js = json.loads(schema.data)
+                    jsonschema.Draft202012Validator.check_schema(js)
+                    validators[channel.topic] = jsonschema.Draft202012Validator(js)
+                if message.sequence % 100 == 0 or channel.topic == "/lateral/summary":
+                    validators[channel.topic].validate(json.loads(message.data))
             if channel.topic == "/support":
                 last_support = json.loads(message.data)
             if channel.topic == "/lateral/summary":
