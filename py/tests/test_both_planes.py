@@ -71,3 +71,14 @@ def test_the_log_holds_both_planes(run):
     assert summary["min_margin_m"] == pytest.approx(r.lateral["summary"]["min_margin_m"])
     # A one-plane run's log has no lateral topics.
     assert iw.simulate("static_step_lqr").lateral is None
+
+
+def test_read_mcap_gives_the_lateral_arrays_back(run):
+    r, path = run
+    back = iw.read_mcap(path)
+    assert back.lateral is not None and back.problem is None
+    for key in ("phi", "phi_ref", "tau", "com", "feet", "margin", "margin_x", "margin_y", "foot_pitch",
+                "leg_shortening", "double_support", "step"):
+        np.testing.assert_array_equal(back.lateral[key], r.lateral[key], err_msg=key)
+    assert back.lateral["summary"]["min_margin_m"] == r.lateral["summary"]["min_margin_m"]
+    np.testing.assert_array_equal(back.lateral["summary"]["peak_torque_nm"], r.lateral["summary"]["peak_torque_nm"])

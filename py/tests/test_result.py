@@ -44,7 +44,8 @@ def test_result_object_fields_and_dict_access():
         assert r[key] is getattr(r, key)
         assert key in r and r[key].shape[0] == n
     assert r["q"].shape == (n, 6) and r.step.dtype == np.int64 and r.saturated.dtype == np.bool_
-    assert set(r.keys()) == set(ARRAYS) | {"impacts", "summary", "tracking", "warnings", "problem"}
+    assert set(r.keys()) == set(ARRAYS) | {"impacts", "summary", "tracking", "warnings", "lateral", "problem"}
+    assert r.lateral is None, "a one-plane run"
     assert list(r) == r.keys() and len(r) == len(r.keys())
     np.testing.assert_array_equal(r.error, r.q_ref - r.q)
     assert r.impact_times.shape == (0,) and r.problem is None

@@ -67,13 +67,57 @@ def _rows(msgs: list[dict[str, Any]], key: str, n: int, cols: int) -> np.ndarray
     return a.reshape(n, cols)
 
 
+_LATERAL = ("/lateral/joint_state", "/lateral/reference", "/lateral/torque", "/support", "/swing_foot")
+
+
+def _lateral(by_topic: dict[str, list[dict[str, Any]]], n: int) -> Optional[dict[str, Any]]:
+    """The lateral arrays of a two-plane log (``SimResult.lateral``), cut at the sagittal
+    sample count ``n``; None for a one-plane log."""
+    if not by_topic["/lateral/joint_state"]:
+        return None
+    n = min([n] + [len(by_topic[t]) for t in _LATERAL])
+    js, ref, tq, sup, foot = (by_topic[t] for t in _LATERAL)
+    summary = by_topic["/lateral/summary"][-1] if by_topic["/lateral/summary"] else None
+    if summary is not None:
+        summary = dict(summary)
+        for key in ("rms_error_rad", "max_error_rad", "peak_torque_nm", "torque_limit_nm"):
+            summary[key] = np.array([_nan(v) for v in summary[key]], dtype=float)
+    return {
+        "t": np.array([m["t_s"] for m in js[:n]], dtype=float),
+        "step": np.array([m["step"] for m in js[:n]], dtype=np.int64),
+        "phi": _rows(js, "phi_rad", n, 4),
+        "phid": _rows(js, "phid_rad_s", n, 4),
+        "phi_ref": _rows(ref, "phi_ref_rad", n, 4),
+        "phid_ref": _rows(ref, "phid_ref_rad_s", n, 4),
+        "tau": _rows(tq, "tau_nm", n, 4),
+        "saturated": np.array([m["saturated"] for m in tq[:n]], dtype=bool).reshape(n, 4),
+        "com": np.array([[m["com_m"]["x"], m["com_m"]["y"], m["com_m"]["z"]] for m in sup[:n]], dtype=float).reshape(
+            n, 3
+        ),
+        "double_support": np.array([m["double_support"] for m in sup[:n]], dtype=bool),
+        "feet": np.array([m["feet_m"] for m in sup[:n]], dtype=float).reshape(n, 2, 2),
+        "margin_x": np.array([m["margin_x_m"] for m in sup[:n]], dtype=float),
+        "margin_y": np.array([m["margin_y_m"] for m in sup[:n]], dtype=float),
+        "margin": np.array([m["margin_m"] for m in sup[:n]], dtype=float),
+        "foot_pitch": np.array([m["pitch_rad"] for m in foot[:n]], dtype=float),
+        "foot_roll": np.array([m["roll_rad"] for m in foot[:n]], dtype=float),
+        "ankle_torque": np.array([[m["pitch_torque_nm"], m["roll_torque_nm"]] for m in foot[:n]], dtype=float).reshape(
+            n, 2
+        ),
+        "leg_shortening": _rows(sup, "leg_shortening_m", n, 2),
+        "summary": summary,
+    }
+
+
 def read_mcap(path: Union[str, os.PathLike[str]]) -> SimResult:
     """Reads an MCAP run log back into a :class:`SimResult`.
 
     The arrays hold every complete sample (all five per-sample topics present),
     ``impacts`` every ``/events`` message, and ``summary`` the ``/summary``
     message in the layout of :func:`simulate`'s (``scenario`` is None: logs do
-    not store it; nor do they store ``tracking``, which is None, or ``warnings``). A log whose writer was killed is read up to its last flushed
+    not store it; nor do they store ``tracking``, which is None, or ``warnings``);
+    a two-plane log's lateral topics fill ``lateral`` (its ``summary`` is the
+    ``/lateral/summary`` message, or None for a cut log). A log whose writer was killed is read up to its last flushed
     chunk: then ``summary`` is None and ``problem`` says where reading stopped.
 
     Needs the ``mcap`` package (``pip install mcap``). Raises ``OSError`` if the
@@ -86,7 +130,9 @@ def read_mcap(path: Union[str, os.PathLike[str]]) -> SimResult:
     except ImportError as e:  # pragma: no cover - depends on the environment
         raise ImportError("icub_walk.read_mcap needs the `mcap` package: pip install mcap") from e
 
-    by_topic: dict[str, list[dict[str, Any]]] = {t: [] for t in _PER_SAMPLE + ("/events", "/summary")}
+    by_topic: dict[str, list[dict[str, Any]]] = {
+        t: [] for t in _PER_SAMPLE + ("/events", "/summary") + _LATERAL + ("/lateral/summary",)
+    }
     problem: Optional[str] = None
     with open(path, "rb") as f:
         if f.read(len(_MAGIC)) != _MAGIC:
@@ -121,6 +167,7 @@ def read_mcap(path: Union[str, os.PathLike[str]]) -> SimResult:
             "stance_ankle_x": np.array([m["stance_ankle_x_m"] for m in com[:n]], dtype=float),
             "impacts": [_impact(m) for m in by_topic["/events"]],
             "summary": _summary(by_topic["/summary"][-1]) if by_topic["/summary"] else None,
+            "lateral": _lateral(by_topic, n),
             "problem": problem,
         }
     except (KeyError, TypeError, ValueError) as e:

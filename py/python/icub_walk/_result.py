@@ -83,8 +83,8 @@ class SimResult:
             ``margin_x``, ``margin_y``, ``margin`` (n,) COM margins over the support
             polygon m, ``foot_pitch``, ``foot_roll`` (n,) swing foot from level rad,
             ``ankle_torque`` (n, 2) N m, ``leg_shortening`` (n, 2) m, ``step`` (n,)
-            lateral relabellings, ``summary`` (the totals); None otherwise and when
-            read from a log.
+            lateral relabellings, ``summary`` (the totals); None for a one-plane run.
+            Read from a log, the summary is the ``/lateral/summary`` message.
         problem: why reading a log stopped early (a truncated or corrupt file);
             None for a complete run.
 
