@@ -62,7 +62,7 @@ pub use integral::{IntegralLqr, IntegralWeights, augment, integral_lqr};
 pub use observer::{
     MAX_PHI12_CONDITION, ReducedObserver, observer_f_from_poles, reduced_observer, reduced_observer_default,
 };
-pub use repetitive::{AdjointRc, Convergence, lifted_norm, markov_parameters, truncation_taps};
+pub use repetitive::{AdjointRc, Convergence, MAX_SIGNAL_VALUES, lifted_norm, markov_parameters, truncation_taps};
 pub use riccati::{Dare, DareMethod, DareOptions, Dlqr, dare, dare_with, dlqr};
 pub use runtime::IntegralLqrController;
 pub use second_order::{PdStructure, SecondOrderDesign, SecondOrderPlant, second_order_pd};

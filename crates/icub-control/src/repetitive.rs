@@ -39,6 +39,7 @@ pub fn markov_parameters(
     check::finite("a", a)?;
     check::matrix("b", b, n, b.ncols())?;
     check::matrix("c", c, c.nrows(), n)?;
+    check_samples("taps", taps, c.nrows() * b.ncols())?;
     let mut out = Vec::with_capacity(taps);
     let mut ajb = b.clone();
     for _ in 0..taps {
@@ -46,6 +47,21 @@ pub fn markov_parameters(
         ajb = a * &ajb;
     }
     Ok(out)
+}
+
+/// Most values (samples × channels) one period-long signal may hold: 1e8
+/// (800 MB). A period, a tap count or a lifted length beyond it is refused by
+/// name instead of allocated (the repetitive law keeps a period of history).
+pub const MAX_SIGNAL_VALUES: usize = 100_000_000;
+
+fn check_samples(arg: &'static str, samples: usize, channels: usize) -> Result<()> {
+    match samples.checked_mul(channels.max(1)) {
+        Some(v) if v <= MAX_SIGNAL_VALUES => Ok(()),
+        _ => Err(ControlError::InvalidArgument {
+            arg,
+            reason: format!("{samples} samples of {channels} channels exceed the bound of {MAX_SIGNAL_VALUES} values"),
+        }),
+    }
 }
 
 /// The number of leading Markov parameters that carry all but `tail_fraction`
@@ -135,6 +151,7 @@ pub fn lifted_norm(markov: &[DMatrix<f64>], n: usize) -> Result<f64> {
             reason: format!("a period of {n} samples is too short"),
         });
     }
+    check_samples("n", n, m)?;
     let flat = FlatMarkov::new(&markov[..markov.len().min(n - 1)], p, m);
     let dim = n * m;
     let max_steps = 120.min(dim);
@@ -282,6 +299,7 @@ impl AdjointRc {
                 reason: format!("a period of {period} samples is too short (>= 2)"),
             });
         }
+        check_samples("period", period, m.max(p))?;
         if taps >= period {
             return Err(ControlError::InvalidArgument {
                 arg: "markov",

@@ -37,6 +37,10 @@ use crate::controller::{Controller, Measurement};
 use crate::pd2::{Pd2DesignError, Pd2Feedforward, Pd2Params, SecondOrderPd};
 use crate::reference::RefSample;
 
+/// Longest period the repetitive loop takes, in control periods (100 s at 1 kHz): it
+/// holds a period of history, so a longer one is refused rather than allocated.
+pub const MAX_PERIOD_SAMPLES: usize = 100_000;
+
 /// Stage-2 parameters (`[controller.repetitive]` in a scenario).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -91,6 +95,11 @@ impl RepetitivePd {
         let n = samples.round();
         if !(period_s.is_finite() && n >= 2.0 && (samples - n).abs() < 1e-6) {
             return invalid("repetitive.period_s", period_s, "a whole number (>= 2) of control periods");
+        }
+        // A resource bound: the loop keeps a period of commands and errors, and its
+        // convergence check iterates on period-long vectors.
+        if n > MAX_PERIOD_SAMPLES as f64 {
+            return invalid("repetitive.period_s", period_s, "at most 100000 control periods");
         }
         let n = n as usize;
         let response = stage1_impulse_response(model, &pd, p, dt_s, (n - 1).min(MAX_RESPONSE))?;

@@ -173,3 +173,35 @@ fn lqr_without_a_stabilising_solution_is_a_design_error() {
     let e = s.run(None, &mut MemoryRecorder::default()).unwrap_err().to_string();
     assert!(e.contains("positive definite") || e.contains("`r`"), "{e}");
 }
+
+/// Period-long buffers are bounded: a repetitive loop over a period of 2e6
+/// control samples (it used to allocate until the process died), or Markov
+/// parameters, lifted norms and adjoints over 2^40 samples, are refused by name.
+#[test]
+fn absurd_periods_are_refused_not_allocated() {
+    let mut s = Scenario::builtin("human_pd_rc").unwrap();
+    s.sim.duration_s = 0.01;
+    p_period(&mut s, 2000.0);
+    let e = s.run(None, &mut MemoryRecorder::default()).unwrap_err().to_string();
+    assert!(e.contains("repetitive.period_s") && e.contains("2000") && e.contains("100000"), "{e}");
+    // A long period designs and runs (the bound, 100 s, takes half a minute to design).
+    p_period(&mut s, 10.0);
+    assert!(s.run(None, &mut MemoryRecorder::default()).is_ok());
+
+    use icub_control::nalgebra::{DMatrix, dmatrix};
+    let (a, b, c) = (dmatrix![0.9, 0.1; 0.0, 0.8], dmatrix![0.0; 1.0], dmatrix![1.0, 0.0]);
+    let huge = 1usize << 40;
+    let err = icub_control::markov_parameters(&a, &b, &c, huge).unwrap_err();
+    assert!(matches!(err, ControlError::InvalidArgument { arg: "taps", .. }), "{err}");
+    let markov: Vec<DMatrix<f64>> = icub_control::markov_parameters(&a, &b, &c, 5).unwrap();
+    let err = icub_control::lifted_norm(&markov, huge).unwrap_err();
+    assert!(matches!(err, ControlError::InvalidArgument { arg: "n", .. }), "{err}");
+    let err = icub_control::AdjointRc::new(&markov, huge, 1.0).unwrap_err();
+    assert!(matches!(err, ControlError::InvalidArgument { arg: "period", .. }), "{err}");
+    assert!(icub_control::AdjointRc::new(&markov, 1000, 1.0).is_ok());
+}
+
+fn p_period(s: &mut Scenario, period_s: f64) {
+    let ControllerSpec::SecondOrderPd(p) = &mut s.controller else { unreachable!() };
+    p.repetitive.as_mut().unwrap().period_s = Some(period_s);
+}
