@@ -6,8 +6,9 @@ use std::fs::File;
 use std::io::{BufReader, BufWriter, Read, Seek, Write};
 use std::path::Path;
 
+use ::mcap::records::op;
 use ::mcap::records::{MessageHeader, Metadata};
-use ::mcap::sans_io::LinearReaderOptions;
+use ::mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use ::mcap::{McapError, WriteOptions, Writer};
 use icub_dynamics::JOINT_NAMES;
 use serde::Serialize;
@@ -401,16 +402,50 @@ pub fn read_mcap(path: impl AsRef<Path>) -> Result<RunLog> {
 }
 
 /// [`read_mcap`] on any byte source (which must start with the MCAP magic to yield anything).
-pub fn read_stream(source: impl Read) -> RunLog {
+///
+/// Built on the `mcap` crate's sans-io [`LinearReader`] (framing, chunk CRCs, the
+/// record-length limit), decoding only the two records a run log needs, Channel and
+/// Message, with every length checked against the record: a corrupt length inside a
+/// record (e.g. in a Metadata string map, which the crate's own record parser would
+/// reserve up front: a 2 GB allocation found by the `mcap_read` fuzzer) cannot make
+/// it allocate. Other records are skipped unparsed.
+pub fn read_stream(mut source: impl Read) -> RunLog {
     let options = LinearReaderOptions::default()
         .with_prevalidate_chunk_crcs(true)
         .with_validate_data_section_crc(true)
         .with_validate_summary_section_crc(true)
         .with_record_length_limit(READ_RECORD_LIMIT);
+    let mut reader = LinearReader::new_with_options(options);
+    let mut topics = BTreeMap::<u16, String>::new();
     let mut c = Collector::default();
-    for message in ::mcap::io::MessageReader::new_with_options(source, options) {
-        let taken = match message {
-            Ok(m) => c.add(&m.channel.topic, m.sequence, &m.data),
+    while let Some(event) = reader.next_event() {
+        let taken = match event {
+            Ok(LinearReadEvent::ReadRequest(need)) => {
+                // `Read` says retry on `Interrupted`; notifying zero bytes means the end.
+                let read = loop {
+                    match source.read(reader.insert(need)) {
+                        Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+                        other => break other,
+                    }
+                };
+                match read {
+                    Ok(n) => {
+                        reader.notify_read(n);
+                        Ok(())
+                    }
+                    Err(e) => Err(format!("reading stopped: {e}")),
+                }
+            }
+            Ok(LinearReadEvent::Record { data, opcode: op::CHANNEL }) => parse_channel(data).map(|(id, topic)| {
+                topics.insert(id, topic);
+            }),
+            Ok(LinearReadEvent::Record { data, opcode: op::MESSAGE }) => {
+                parse_message(data).and_then(|(id, seq, body)| match topics.get(&id) {
+                    Some(topic) => c.add(topic, seq, body),
+                    None => Err(format!("reading stopped: message {seq} on channel {id}, which is not defined")),
+                })
+            }
+            Ok(LinearReadEvent::Record { .. }) => Ok(()),
             Err(e) => Err(format!("reading stopped: {e}")),
         };
         if let Err(problem) = taken {
@@ -419,4 +454,45 @@ pub fn read_stream(source: impl Read) -> RunLog {
         }
     }
     c.finish()
+}
+
+/// Little-endian fields of a record body, each read checked against what is left.
+struct Fields<'a>(&'a [u8]);
+
+impl<'a> Fields<'a> {
+    fn take(&mut self, n: usize, what: &str) -> std::result::Result<&'a [u8], String> {
+        if n > self.0.len() {
+            return Err(format!("reading stopped: {what}: {n} bytes declared, {} left in the record", self.0.len()));
+        }
+        let (head, rest) = self.0.split_at(n);
+        self.0 = rest;
+        Ok(head)
+    }
+    fn u16(&mut self, what: &str) -> std::result::Result<u16, String> {
+        Ok(u16::from_le_bytes(self.take(2, what)?.try_into().expect("2 bytes")))
+    }
+    fn u32(&mut self, what: &str) -> std::result::Result<u32, String> {
+        Ok(u32::from_le_bytes(self.take(4, what)?.try_into().expect("4 bytes")))
+    }
+}
+
+/// A Channel record's id and topic (MCAP spec: id u16, schema_id u16, topic string, ...).
+fn parse_channel(data: &[u8]) -> std::result::Result<(u16, String), String> {
+    let mut f = Fields(data);
+    let id = f.u16("channel id")?;
+    f.u16("channel schema id")?;
+    let len = f.u32("channel topic length")? as usize;
+    let topic = f.take(len, "channel topic")?;
+    let topic = std::str::from_utf8(topic).map_err(|e| format!("reading stopped: channel {id}: topic: {e}"))?;
+    Ok((id, topic.to_string()))
+}
+
+/// A Message record's channel id, sequence and payload (channel_id u16, sequence u32,
+/// log_time u64, publish_time u64, data: the rest).
+fn parse_message(data: &[u8]) -> std::result::Result<(u16, u32, &[u8]), String> {
+    let mut f = Fields(data);
+    let id = f.u16("message channel id")?;
+    let seq = f.u32("message sequence")?;
+    f.take(16, "message times")?;
+    Ok((id, seq, f.0))
 }
