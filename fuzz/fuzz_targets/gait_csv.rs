@@ -1,0 +1,3 @@
+#![no_main]
+// The checks are in icub_sim::harness, shared with the stable corpus replay test.
+libfuzzer_sys::fuzz_target!(|data: &[u8]| icub_sim::harness::gait_csv(data));
