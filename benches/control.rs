@@ -12,6 +12,8 @@
 //! - `control_step_pd_rc`: the same step of `human_pd_rc`'s controller
 //!   (`icub_sim::rc::RepetitivePd`): the PD plus the adjoint repetitive update
 //!   of eq. 248 (period 987 samples, 176 taps: a 6 × 1056 product per step).
+//! - `control_step_lateral_lqr`: one step of the lateral loop of
+//!   `static_walk_both_planes` (observer + integral LQR on 4 roll joints, gravity feedforward).
 
 use std::hint::black_box;
 
@@ -101,6 +103,29 @@ fn bench_control(c: &mut Criterion) {
             let rs = RefSample { q: *r, ..RefSample::default() };
             let tau = rc.update(0.0, black_box(&y), black_box(&rs));
             rc.applied(&tau);
+            black_box(tau)
+        })
+    });
+    // The lateral loop of static_walk_both_planes: observer + integral LQR on 4 roll joints,
+    // with the gravity feedforward at the measured pose.
+    let lat = icub_dynamics::LateralModel::icub();
+    let shift = icub_sim::lateral::WeightShift::new(&lat, 2.0, 0.0).unwrap();
+    let mut lqr = icub_sim::lateral::LateralLqr::design(
+        &lat,
+        &icub_sim::lateral::LateralLqrParams::default(),
+        shift.stance_pose(),
+        dt,
+    )
+    .unwrap();
+    let pose = shift.stance_pose();
+    g.bench_function("control_step_lateral_lqr", |bch| {
+        bch.iter(|| {
+            k = (k + 1) & 255;
+            let (q, r, _) = &samples[k];
+            let phi = pose + q.fixed_rows::<4>(0);
+            let phi_ref = pose + r.fixed_rows::<4>(0);
+            let tau = lqr.control(black_box(&phi), black_box(&phi_ref));
+            lqr.applied(&tau);
             black_box(tau)
         })
     });

@@ -7,7 +7,8 @@
 //! integrators). Inputs are seeded random states within the joint limits
 //! ([`icub_benches::bench_states`], the same ones `benches/compare/` feeds the
 //! peers); each iteration evaluates one of 256 pre-drawn states so branch
-//! predictors and caches see varied data.
+//! predictors and caches see varied data. `lateral_4dof`: the frontal-plane
+//! model's mass matrix, forward dynamics and RK4 step.
 
 use std::hint::black_box;
 
@@ -50,5 +51,48 @@ fn bench_dynamics(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_dynamics);
+/// The 4-DOF lateral model (SPEC 2b) on seeded random states within its limits.
+fn bench_lateral(c: &mut Criterion) {
+    use icub_dynamics::LateralModel;
+    use icub_dynamics::nalgebra::Vector4;
+    use rand::{Rng, SeedableRng};
+    let model = LateralModel::icub();
+    let j = model.params().joints;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+    let xs: Vec<(Vector4<f64>, Vector4<f64>, Vector4<f64>)> = (0..256)
+        .map(|_| {
+            let phi = Vector4::from_fn(|i, _| {
+                rng.random_range(j.position_min_rad[i].max(-0.5)..j.position_max_rad[i].min(0.5))
+            });
+            let phid = Vector4::from_fn(|_, _| rng.random_range(-2.0..2.0));
+            let tau = Vector4::from_fn(|_, _| rng.random_range(-30.0..30.0));
+            (phi, phid, tau)
+        })
+        .collect();
+    let mut g = c.benchmark_group("lateral_4dof");
+    let mut k = 0usize;
+    g.bench_function("mass_matrix", |b| {
+        b.iter(|| {
+            k = (k + 1) & 255;
+            black_box(model.mass_matrix(black_box(&xs[k].0)))
+        })
+    });
+    g.bench_function("forward_dynamics", |b| {
+        b.iter(|| {
+            k = (k + 1) & 255;
+            let (phi, phid, tau) = black_box(&xs[k]);
+            black_box(model.forward_dynamics(phi, phid, tau).unwrap())
+        })
+    });
+    g.bench_function("step_rk4_1ms", |b| {
+        b.iter(|| {
+            k = (k + 1) & 255;
+            let (phi, phid, tau) = black_box(&xs[k]);
+            black_box(rk4_step(phi, phid, 1e-3, |q, qd| model.forward_dynamics(q, qd, tau)).unwrap())
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench_dynamics, bench_lateral);
 criterion_main!(benches);

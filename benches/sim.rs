@@ -1,7 +1,8 @@
 //! Criterion benchmarks of the simulator: one 1 ms plant step with each
 //! integrator, and a whole 10 s walk (10 000 control periods with the
 //! computed-torque PD and the IK gait), reported as control periods per second,
-//! with logging off and with the MCAP log written to memory.
+//! with logging off and with the MCAP log written to memory; and the static walk
+//! of `static_walk_both_planes` with and without its lateral plane.
 
 use std::hint::black_box;
 
@@ -61,5 +62,23 @@ fn bench_walk(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_steps, bench_walk);
+/// The static walk in one plane and in both (the lateral plane, its support polygon
+/// and both swing-foot loops on the same clock), 43.7 s simulated, logging off.
+fn bench_planes(c: &mut Criterion) {
+    use icub_sim::scenario::Scenario;
+    let mut g = c.benchmark_group("static_walk_3_steps");
+    g.sample_size(10);
+    for (name, planes) in [("static_walk_lqr", "one_plane"), ("static_walk_both_planes", "both_planes")] {
+        let mut s = Scenario::builtin("static_walk_both_planes").unwrap();
+        if name == "static_walk_lqr" {
+            s.lateral = None;
+        }
+        let n = (s.run(None, &mut NullRecorder).unwrap().duration_s * 1e3).round() as u64;
+        g.throughput(Throughput::Elements(n));
+        g.bench_function(planes, |b| b.iter(|| black_box(s.run(None, &mut NullRecorder).unwrap())));
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_steps, bench_walk, bench_planes);
 criterion_main!(benches);
