@@ -42,6 +42,46 @@ pub fn model_summary(model: &Model) -> String {
     s
 }
 
+/// Masses, lengths, COM and the lateral COG row of the frontal-plane model (SPEC 2b),
+/// and the weight-shift pose that puts the COM over the stance sole.
+pub fn lateral_model_summary(model: &icub_dynamics::LateralModel) -> String {
+    use icub_dynamics::nalgebra::Vector4;
+    let p = model.params();
+    let mut s = String::new();
+    let _ = writeln!(s, "lateral model: {}", p.name);
+    let _ = writeln!(s, "total mass: {:.4} kg (four links + stance foot)", model.total_mass_kg());
+    let _ = writeln!(
+        s,
+        "\n{:<16} {:>9} {:>9} {:>9} {:>10} {:>10}",
+        "link", "mass kg", "length m", "com m", "com ⊥ m", "I kg m^2"
+    );
+    let names = ["stance leg", "pelvis", "trunk", "swing leg+foot"];
+    for (name, l) in names.iter().zip(model.links()) {
+        let _ = writeln!(
+            s,
+            "{:<16} {:>9.5} {:>9.5} {:>9.5} {:>10.6} {:>10.6}",
+            name, l.mass_kg, l.length_m, l.com_along_m, l.com_perp_m, l.inertia_kgm2
+        );
+    }
+    let com = model.com(&Vector4::zeros());
+    let _ = writeln!(s, "\nCOM at phi = 0: y = {:.5} m, z = {:.5} m (feet 0.1402 m apart)", com.x, com.y);
+    let (row4, row5) = (model.cog_row(false), model.cog_row(true));
+    let _ = writeln!(s, "\nlinear COG row at phi = 0 (COG_y ~ COG_y(0) + c . phi, m/rad):");
+    let _ = writeln!(s, "{:<18} {:>10} {:>14}", "joint", "four links", "+ stance foot");
+    for i in 0..4 {
+        let _ = writeln!(s, "{:<18} {:>10.6} {:>14.6}", LATERAL_JOINT_NAMES[i], row4[i], row5[i]);
+    }
+    if let Ok(w) = crate::lateral::WeightShift::new(model, 1.0, 0.0) {
+        let a = w.tilt_rad();
+        let _ = writeln!(
+            s,
+            "\nweight shift: parallel legs, pelvis level, phi = ({:.5}, {:.5}, 0, {:.5}) rad puts the COM over the stance sole centre",
+            -a, a, a
+        );
+    }
+    s
+}
+
 /// The end-of-run table: outcome, steps, distance, speed against real time,
 /// and per joint the RMS tracking error and the peak torque against its limit.
 pub fn run_summary(name: &str, s: &Summary, wall_s: f64) -> String {

@@ -102,3 +102,26 @@ fn a_tipping_run_reports_its_outcome_and_keeps_its_log() {
     assert_eq!(log.samples.len(), s.samples, "every sample up to the end is in the log");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `icub-sim model --lateral` prints the frontal-plane model: its COG row equals the
+/// data file's (computed independently from the URDF), and the weight-shift pose.
+#[test]
+fn the_lateral_model_summary_matches_the_data_file() {
+    let o = icub_sim().args(["model", "--lateral"]).output().unwrap();
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    let data: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/icub_lateral.json")).unwrap(),
+    )
+    .unwrap();
+    for (i, name) in icub_dynamics::LATERAL_JOINT_NAMES.iter().enumerate() {
+        let c = data["cog_linearisation"]["whole_robot"][i].as_f64().unwrap();
+        let line = text.lines().find(|l| l.starts_with(name)).unwrap_or_else(|| panic!("{name}: {text}"));
+        let printed: f64 = line.split_whitespace().last().unwrap().parse().unwrap();
+        assert!((printed - c).abs() < 2e-6, "{name}: {printed} vs {c}");
+    }
+    assert!(text.contains("phi = (-0.21257, 0.21257, 0, 0.21257)"), "{text}");
+    let o = icub_sim().args(["model", "--lateral", "missing.toml"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("missing.toml"));
+}

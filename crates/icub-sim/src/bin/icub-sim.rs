@@ -64,6 +64,9 @@ enum Command {
     Model {
         /// A .json or .toml parameter file (default: the embedded iCub 2.5).
         params: Option<PathBuf>,
+        /// The frontal-plane model (SPEC 2b) instead: `params` is then a lateral parameter file.
+        #[arg(long)]
+        lateral: bool,
     },
 }
 
@@ -103,7 +106,8 @@ fn main() -> ExitCode {
             }
             Ok(())
         }
-        Some(Command::Model { params }) => model_summary(params),
+        Some(Command::Model { params, lateral: false }) => model_summary(params),
+        Some(Command::Model { params, lateral: true }) => lateral_model_summary(params),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -121,6 +125,16 @@ fn model_summary(params: Option<PathBuf>) -> Result<(), String> {
     };
     let model = Model::new(p).map_err(|e| e.to_string())?;
     print!("{}", icub_sim::summary::model_summary(&model));
+    Ok(())
+}
+
+fn lateral_model_summary(params: Option<PathBuf>) -> Result<(), String> {
+    let p = match params {
+        Some(path) => icub_dynamics::LateralParams::from_file(path).map_err(|e| e.to_string())?,
+        None => icub_dynamics::LateralParams::icub(),
+    };
+    let model = icub_dynamics::LateralModel::new(p).map_err(|e| e.to_string())?;
+    print!("{}", icub_sim::summary::lateral_model_summary(&model));
     Ok(())
 }
 
