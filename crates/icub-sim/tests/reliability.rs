@@ -261,3 +261,45 @@ fn logs_are_byte_identical_across_runs_and_build_profiles() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `icub-sim sweep` writes its rows batch by batch (4096 samples each, so that
+/// memory does not grow with the sweep): 5000 samples give every row once, in
+/// index order across the batch boundary, and the same rows as running
+/// samples on either side of the boundary alone.
+#[test]
+fn a_sweep_longer_than_a_batch_writes_every_row_in_order() {
+    let dir = tmp("batches");
+    let mut base = Scenario::builtin("hold_pinned").unwrap();
+    base.name = "tiny_hold".into();
+    base.sim.duration_s = 0.002;
+    std::fs::write(dir.join("tiny_hold.toml"), toml::to_string(&base).unwrap()).unwrap();
+    let spec = dir.join("batches.toml");
+    std::fs::write(
+        &spec,
+        "name = \"batches\"\nbase = \"tiny_hold.toml\"\nseed = 3\nsamples = 5000\n\n[random]\n\
+         \"perturbation.mass_scale\" = { kind = \"uniform\", low = 0.9, high = 1.1 }\n",
+    )
+    .unwrap();
+    let run = |out: &Path, only: Option<&str>| {
+        let mut cmd = icub_sim();
+        cmd.args(["sweep", "-q", "--threads", "2", "--out"]).arg(out).arg(&spec);
+        if let Some(o) = only {
+            cmd.args(["--only", o]);
+        }
+        let o = cmd.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read_to_string(out).unwrap()
+    };
+    let all = run(&dir.join("all.csv"), None);
+    let lines: Vec<&str> = all.lines().collect();
+    assert_eq!(lines.len(), 5001, "a header and 5000 rows");
+    for (i, line) in lines[1..].iter().enumerate() {
+        assert!(line.starts_with(&format!("{i},")), "row {i}: {line}");
+        assert!(line.contains(",completed,"), "row {i}: {line}");
+    }
+    let some = run(&dir.join("some.csv"), Some("4095,4096,4999"));
+    let some: Vec<&str> = some.lines().collect();
+    assert_eq!(some[0], lines[0]);
+    assert_eq!(&some[1..], &[lines[4096], lines[4097], lines[5000]]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
