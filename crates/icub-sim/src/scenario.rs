@@ -251,8 +251,13 @@ impl Scenario {
 
     /// [`Scenario::run`] with the tracking statistics, the repetitive design and warnings.
     pub fn run_report(&self, base_dir: Option<&Path>, recorder: &mut dyn Recorder) -> Result<RunReport, ScenarioError> {
-        let Built { plant, sim, mut reference, mut controller, q0, qd0, repetitive, warnings, mut lateral, .. } =
-            self.build(base_dir)?;
+        Scenario::run_built(self.build(base_dir)?, recorder)
+    }
+
+    /// Runs what [`Scenario::build`] made: a caller that must validate the
+    /// scenario before opening its logs builds first, then runs.
+    pub fn run_built(built: Built, recorder: &mut dyn Recorder) -> Result<RunReport, ScenarioError> {
+        let Built { plant, sim, mut reference, mut controller, q0, qd0, repetitive, warnings, mut lateral, .. } = built;
         let mut stats = TrackingStats::new(reference.period_s(), sim.dt_control_s);
         let companion = lateral.as_mut().map(|l| l as &mut dyn Companion);
         let summary = simulate_with(

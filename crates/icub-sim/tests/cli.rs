@@ -125,3 +125,21 @@ fn the_lateral_model_summary_matches_the_data_file() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("missing.toml"));
 }
+
+/// A scenario that cannot be built fails before its log is opened: an existing log
+/// of the same path keeps its bytes.
+#[test]
+fn a_scenario_that_cannot_run_leaves_an_existing_log_alone() {
+    let dir = tmp("keep_log");
+    let log = dir.join("run.mcap");
+    std::fs::write(&log, b"an earlier run's log").unwrap();
+    let bad = dir.join("bad.toml");
+    let text = icub_sim::scenario::BUILTIN[0].1.replace("wn_rad_s = 30.0", "wn_rad_s = -30.0");
+    assert_ne!(text, icub_sim::scenario::BUILTIN[0].1, "the edit applies");
+    std::fs::write(&bad, text).unwrap();
+    let o = icub_sim().arg("run").arg(&bad).arg("--out").arg(&log).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("wn_rad_s"));
+    assert_eq!(std::fs::read(&log).unwrap(), b"an earlier run's log");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

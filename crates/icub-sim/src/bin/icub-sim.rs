@@ -141,6 +141,9 @@ fn lateral_model_summary(params: Option<PathBuf>) -> Result<(), String> {
 fn run(name: &str, out: Option<PathBuf>, csv: Option<PathBuf>, no_log: bool, quiet: bool) -> Result<(), String> {
     let (scenario, path) = Scenario::load(name).map_err(|e| e.to_string())?;
     let base = path.as_deref().and_then(|p| p.parent()).map(|p| p.to_path_buf());
+    // Build (and so validate) everything before any log is opened: a scenario that
+    // cannot run leaves an existing log of the same name untouched.
+    let built = scenario.build(base.as_deref()).map_err(|e| e.to_string())?;
     let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new((scenario.sim.duration_s * 1000.0) as u64) };
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} ms simulated ({elapsed})").expect("valid template"),
@@ -157,7 +160,7 @@ fn run(name: &str, out: Option<PathBuf>, csv: Option<PathBuf>, no_log: bool, qui
         all.push(Box::new(icub_sim::log::CsvRecorder::create(dir).map_err(|e| e.to_string())?));
     }
     let started = std::time::Instant::now();
-    let report = scenario.run_report(base.as_deref(), &mut all).map_err(|e| e.to_string())?;
+    let report = Scenario::run_built(built, &mut all).map_err(|e| e.to_string())?;
     let wall = started.elapsed().as_secs_f64();
     print!("{}", icub_sim::summary::run_summary(&scenario.name, &report.summary, wall));
     print!("{}", icub_sim::summary::tracking_summary(&report));
