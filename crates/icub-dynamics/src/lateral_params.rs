@@ -14,7 +14,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{ParamError, ParamResult};
-use crate::params::{Checker, parse_error};
+use crate::params::{Checker, Range, parse_json, parse_toml, read_file};
 
 const ICUB_LATERAL_V2_5: &str = include_str!("../params/icub_lateral_v2_5.toml");
 
@@ -161,40 +161,21 @@ impl LateralParams {
 
     /// Parses and validates TOML. Errors name the key path.
     pub fn from_toml_str(s: &str) -> ParamResult<LateralParams> {
-        let de = toml::Deserializer::parse(s).map_err(|e| parse_error("TOML", "", e.to_string()))?;
-        let p: LateralParams = serde_path_to_error::deserialize(de)
-            .map_err(|e| parse_error("TOML", &e.path().to_string(), e.into_inner().to_string()))?;
+        let p: LateralParams = parse_toml(s)?;
         p.validate()?;
         Ok(p)
     }
 
     /// Parses and validates JSON. Errors name the key path.
     pub fn from_json_str(s: &str) -> ParamResult<LateralParams> {
-        let mut de = serde_json::Deserializer::from_str(s);
-        let p: LateralParams = serde_path_to_error::deserialize(&mut de)
-            .map_err(|e| parse_error("JSON", &e.path().to_string(), e.into_inner().to_string()))?;
+        let p: LateralParams = parse_json(s)?;
         p.validate()?;
         Ok(p)
     }
 
     /// Reads a `.json` or `.toml` file and validates it; errors name the file.
     pub fn from_file(path: impl AsRef<Path>) -> ParamResult<LateralParams> {
-        let path = path.as_ref();
-        let shown = path.display().to_string();
-        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-        let parse: fn(&str) -> ParamResult<LateralParams> = match ext.as_deref() {
-            Some("json") => LateralParams::from_json_str,
-            Some("toml") => LateralParams::from_toml_str,
-            _ => return Err(ParamError::UnknownFormat { path: shown }),
-        };
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ParamError::Io { path: shown.clone(), message: e.to_string() })?;
-        parse(&text).map_err(|e| match e {
-            ParamError::Parse { format, message } => {
-                ParamError::Parse { format, message: format!("{shown}: {message}") }
-            }
-            other => other,
-        })
+        read_file(path.as_ref(), LateralParams::from_json_str, LateralParams::from_toml_str)
     }
 
     /// TOML text of these parameters (round-trips through [`LateralParams::from_toml_str`]).
@@ -207,53 +188,55 @@ impl LateralParams {
         serde_json::to_string_pretty(self).expect("lateral parameters serialise to JSON")
     }
 
-    /// Checks every field: finite; masses, lengths, hip width and gravity > 0;
-    /// inertias and sole extents >= 0; limits ordered and positive; the
-    /// trunk has inertia about its joint (so M(phi) is positive definite).
+    /// Checks every field in the same physical ranges as the sagittal
+    /// [`crate::Params::validate`] (gravity, masses, lengths, CoM positions,
+    /// extents, inertias, torque limits), velocity limits > 0, position limits
+    /// ordered, and the trunk has inertia about its joint (so M(phi) is positive
+    /// definite). Errors name the field and the value.
     pub fn validate(&self) -> ParamResult<()> {
         let mut c = Checker::default();
-        c.positive("gravity_m_s2", self.gravity_m_s2);
+        c.range("gravity_m_s2", self.gravity_m_s2, Range::GRAVITY);
         let l = &self.leg;
-        c.positive("leg.mass_kg", l.mass_kg);
-        c.positive("leg.length_m", l.length_m);
-        c.finite("leg.com_from_ankle_m", l.com_from_ankle_m);
-        c.finite("leg.com_lateral_m", l.com_lateral_m);
-        c.non_negative("leg.inertia_kgm2", l.inertia_kgm2);
+        c.range("leg.mass_kg", l.mass_kg, Range::MASS);
+        c.range("leg.length_m", l.length_m, Range::LENGTH);
+        c.range("leg.com_from_ankle_m", l.com_from_ankle_m, Range::POSITION);
+        c.range("leg.com_lateral_m", l.com_lateral_m, Range::POSITION);
+        c.range("leg.inertia_kgm2", l.inertia_kgm2, Range::INERTIA);
         let p = &self.pelvis;
-        c.positive("pelvis.mass_kg", p.mass_kg);
-        c.positive("pelvis.hip_width_m", p.hip_width_m);
-        c.finite("pelvis.com_width_m", p.com_width_m);
-        c.finite("pelvis.com_up_m", p.com_up_m);
-        c.finite("pelvis.torso_axis_width_m", p.torso_axis_width_m);
-        c.finite("pelvis.torso_axis_up_m", p.torso_axis_up_m);
-        c.non_negative("pelvis.inertia_kgm2", p.inertia_kgm2);
+        c.range("pelvis.mass_kg", p.mass_kg, Range::MASS);
+        c.range("pelvis.hip_width_m", p.hip_width_m, Range::LENGTH);
+        c.range("pelvis.com_width_m", p.com_width_m, Range::POSITION);
+        c.range("pelvis.com_up_m", p.com_up_m, Range::POSITION);
+        c.range("pelvis.torso_axis_width_m", p.torso_axis_width_m, Range::POSITION);
+        c.range("pelvis.torso_axis_up_m", p.torso_axis_up_m, Range::POSITION);
+        c.range("pelvis.inertia_kgm2", p.inertia_kgm2, Range::INERTIA);
         let t = &self.trunk;
-        c.positive("trunk.mass_kg", t.mass_kg);
-        c.finite("trunk.com_up_m", t.com_up_m);
-        c.finite("trunk.com_lateral_m", t.com_lateral_m);
-        c.non_negative("trunk.inertia_kgm2", t.inertia_kgm2);
+        c.range("trunk.mass_kg", t.mass_kg, Range::MASS);
+        c.range("trunk.com_up_m", t.com_up_m, Range::POSITION);
+        c.range("trunk.com_lateral_m", t.com_lateral_m, Range::POSITION);
+        c.range("trunk.inertia_kgm2", t.inertia_kgm2, Range::INERTIA);
         let f = &self.foot;
-        c.positive("foot.mass_kg", f.mass_kg);
-        c.finite("foot.com_lateral_m", f.com_lateral_m);
-        c.finite("foot.com_up_m", f.com_up_m);
-        c.non_negative("foot.ankle_height_m", f.ankle_height_m);
-        c.non_negative("foot.sole_inner_m", f.sole_inner_m);
-        c.non_negative("foot.sole_outer_m", f.sole_outer_m);
-        c.non_negative("foot.inertia_kgm2", f.inertia_kgm2);
+        c.range("foot.mass_kg", f.mass_kg, Range::MASS);
+        c.range("foot.com_lateral_m", f.com_lateral_m, Range::POSITION);
+        c.range("foot.com_up_m", f.com_up_m, Range::POSITION);
+        c.range("foot.ankle_height_m", f.ankle_height_m, Range::EXTENT);
+        c.range("foot.sole_inner_m", f.sole_inner_m, Range::EXTENT);
+        c.range("foot.sole_outer_m", f.sole_outer_m, Range::EXTENT);
+        c.range("foot.inertia_kgm2", f.inertia_kgm2, Range::INERTIA);
         let j = &self.joints;
         c.positive("joints.swing_ankle_roll_limit_rad", j.swing_ankle_roll_limit_rad);
         for (i, name) in LATERAL_JOINT_NAMES.iter().enumerate() {
             c.finite(&format!("joints.position_min_rad[{i}]"), j.position_min_rad[i]);
             c.finite(&format!("joints.position_max_rad[{i}]"), j.position_max_rad[i]);
             if let Some(v) = j.torque_limit_nm.as_array()[i] {
-                c.positive(&format!("joints.torque_limit_nm.{name}"), v);
+                c.range(&format!("joints.torque_limit_nm.{name}"), v, Range::TORQUE_LIMIT);
             }
             if let Some(v) = j.velocity_limit_rad_s.as_array()[i] {
                 c.positive(&format!("joints.velocity_limit_rad_s.{name}"), v);
             }
         }
         if let Some(v) = j.torque_limit_nm.swing_ankle_roll {
-            c.positive("joints.torque_limit_nm.swing_ankle_roll", v);
+            c.range("joints.torque_limit_nm.swing_ankle_roll", v, Range::TORQUE_LIMIT);
         }
         if let Some(v) = j.velocity_limit_rad_s.swing_ankle_roll {
             c.positive("joints.velocity_limit_rad_s.swing_ankle_roll", v);

@@ -207,40 +207,21 @@ impl Params {
 
     /// Parses and validates TOML. Errors name the key path and the line.
     pub fn from_toml_str(s: &str) -> ParamResult<Params> {
-        let de = toml::Deserializer::parse(s).map_err(|e| parse_error("TOML", "", e.to_string()))?;
-        let p: Params = serde_path_to_error::deserialize(de)
-            .map_err(|e| parse_error("TOML", &e.path().to_string(), e.into_inner().to_string()))?;
+        let p: Params = parse_toml(s)?;
         p.validate()?;
         Ok(p)
     }
 
     /// Parses and validates JSON. Errors name the key path, line and column.
     pub fn from_json_str(s: &str) -> ParamResult<Params> {
-        let mut de = serde_json::Deserializer::from_str(s);
-        let p: Params = serde_path_to_error::deserialize(&mut de)
-            .map_err(|e| parse_error("JSON", &e.path().to_string(), e.into_inner().to_string()))?;
+        let p: Params = parse_json(s)?;
         p.validate()?;
         Ok(p)
     }
 
     /// Reads a `.json` or `.toml` file and validates it; errors name the file.
     pub fn from_file(path: impl AsRef<Path>) -> ParamResult<Params> {
-        let path = path.as_ref();
-        let shown = path.display().to_string();
-        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-        let parse: fn(&str) -> ParamResult<Params> = match ext.as_deref() {
-            Some("json") => Params::from_json_str,
-            Some("toml") => Params::from_toml_str,
-            _ => return Err(ParamError::UnknownFormat { path: shown }),
-        };
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ParamError::Io { path: shown.clone(), message: e.to_string() })?;
-        parse(&text).map_err(|e| match e {
-            ParamError::Parse { format, message } => {
-                ParamError::Parse { format, message: format!("{shown}: {message}") }
-            }
-            other => other,
-        })
+        read_file(path.as_ref(), Params::from_json_str, Params::from_toml_str)
     }
 
     /// TOML text of these parameters (round-trips through [`Params::from_toml_str`]).
@@ -330,6 +311,41 @@ impl Params {
     }
 }
 
+/// Deserialises TOML strictly; the error names the key path. Validation is the caller's.
+pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(s: &str) -> ParamResult<T> {
+    let de = toml::Deserializer::parse(s).map_err(|e| parse_error("TOML", "", e.to_string()))?;
+    serde_path_to_error::deserialize(de)
+        .map_err(|e| parse_error("TOML", &e.path().to_string(), e.into_inner().to_string()))
+}
+
+/// Deserialises JSON strictly; the error names the key path. Validation is the caller's.
+pub(crate) fn parse_json<T: serde::de::DeserializeOwned>(s: &str) -> ParamResult<T> {
+    let mut de = serde_json::Deserializer::from_str(s);
+    serde_path_to_error::deserialize(&mut de)
+        .map_err(|e| parse_error("JSON", &e.path().to_string(), e.into_inner().to_string()))
+}
+
+/// Reads `path` and parses it with `json` or `toml` by its extension; errors name the file.
+pub(crate) fn read_file<T>(
+    path: &Path,
+    json: fn(&str) -> ParamResult<T>,
+    toml: fn(&str) -> ParamResult<T>,
+) -> ParamResult<T> {
+    let shown = path.display().to_string();
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let parse = match ext.as_deref() {
+        Some("json") => json,
+        Some("toml") => toml,
+        _ => return Err(ParamError::UnknownFormat { path: shown }),
+    };
+    let text =
+        std::fs::read_to_string(path).map_err(|e| ParamError::Io { path: shown.clone(), message: e.to_string() })?;
+    parse(&text).map_err(|e| match e {
+        ParamError::Parse { format, message } => ParamError::Parse { format, message: format!("{shown}: {message}") },
+        other => other,
+    })
+}
+
 /// A parse error whose message starts with the key path (when known).
 pub(crate) fn parse_error(format: &'static str, path: &str, message: String) -> ParamError {
     let message = if path.is_empty() || path == "." { message } else { format!("at `{path}`: {message}") };
@@ -364,12 +380,7 @@ impl Checker {
             self.set(ParamError::OutOfRange { field: field.to_string(), value: v, expected: "> 0" });
         }
     }
-    pub(crate) fn non_negative(&mut self, field: &str, v: f64) {
-        if self.finite(field, v) && v < 0.0 {
-            self.set(ParamError::OutOfRange { field: field.to_string(), value: v, expected: ">= 0" });
-        }
-    }
-    fn range(&mut self, field: &str, v: f64, r: Range) {
+    pub(crate) fn range(&mut self, field: &str, v: f64, r: Range) {
         let above_min = if r.min_inclusive { v >= r.min } else { v > r.min };
         if self.finite(field, v) && !(above_min && v <= r.max) {
             self.set(ParamError::OutOfRange { field: field.to_string(), value: v, expected: r.text });
@@ -382,7 +393,7 @@ impl Checker {
 
 /// The accepted interval of a kind of parameter (see [`Params::validate`]).
 #[derive(Clone, Copy)]
-struct Range {
+pub(crate) struct Range {
     min: f64,
     min_inclusive: bool,
     max: f64,
@@ -390,12 +401,12 @@ struct Range {
 }
 
 impl Range {
-    const GRAVITY: Range = Range { min: 0.0, min_inclusive: false, max: 100.0, text: "in (0, 100] m/s^2" };
-    const MASS: Range = Range { min: 1e-3, min_inclusive: true, max: 1e3, text: "in [1e-3, 1e3] kg" };
-    const LENGTH: Range = Range { min: 1e-3, min_inclusive: true, max: 10.0, text: "in [1e-3, 10] m" };
-    const POSITION: Range = Range { min: -10.0, min_inclusive: true, max: 10.0, text: "in [-10, 10] m" };
-    const EXTENT: Range = Range { min: 0.0, min_inclusive: true, max: 10.0, text: "in [0, 10] m" };
-    const INERTIA: Range = Range { min: 0.0, min_inclusive: true, max: 1e3, text: "in [0, 1e3] kg m^2" };
-    const FRICTION: Range = Range { min: 0.0, min_inclusive: true, max: 1e6, text: "in [0, 1e6]" };
-    const TORQUE_LIMIT: Range = Range { min: 0.0, min_inclusive: false, max: 1e6, text: "in (0, 1e6] N m" };
+    pub(crate) const GRAVITY: Range = Range { min: 0.0, min_inclusive: false, max: 100.0, text: "in (0, 100] m/s^2" };
+    pub(crate) const MASS: Range = Range { min: 1e-3, min_inclusive: true, max: 1e3, text: "in [1e-3, 1e3] kg" };
+    pub(crate) const LENGTH: Range = Range { min: 1e-3, min_inclusive: true, max: 10.0, text: "in [1e-3, 10] m" };
+    pub(crate) const POSITION: Range = Range { min: -10.0, min_inclusive: true, max: 10.0, text: "in [-10, 10] m" };
+    pub(crate) const EXTENT: Range = Range { min: 0.0, min_inclusive: true, max: 10.0, text: "in [0, 10] m" };
+    pub(crate) const INERTIA: Range = Range { min: 0.0, min_inclusive: true, max: 1e3, text: "in [0, 1e3] kg m^2" };
+    pub(crate) const FRICTION: Range = Range { min: 0.0, min_inclusive: true, max: 1e6, text: "in [0, 1e6]" };
+    pub(crate) const TORQUE_LIMIT: Range = Range { min: 0.0, min_inclusive: false, max: 1e6, text: "in (0, 1e6] N m" };
 }

@@ -271,6 +271,9 @@ fn bad_parameters_name_the_field() {
         ("mass_kg = 15.164969", "mass_kg = nan", "trunk.mass_kg"),
         ("swing_hip_roll = 37.0", "swing_hip_roll = -2.0", "joints.torque_limit_nm.swing_hip_roll"),
         ("ankle_height_m = 0.0645", "ankle_height_m = 0.0645\nheel_m = 1", "heel_m"),
+        // Finite but absurd: outside the physical ranges the sagittal parameters use.
+        ("com_from_ankle_m = 0.189776", "com_from_ankle_m = 77048033.0", "leg.com_from_ankle_m"),
+        ("mass_kg = 7.602573", "mass_kg = 1e9", "pelvis.mass_kg"),
     ];
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/params/icub_lateral_v2_5.toml")).unwrap();
     for (from, to, field) in cases {
