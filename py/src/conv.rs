@@ -226,3 +226,23 @@ pub fn out_smatrix<'py, const R: usize, const C: usize>(
 pub fn out_points<'py>(py: Python<'py>, pts: &[Vector2<f64>]) -> PyResult<Bound<'py, PyArray2<f64>>> {
     out_matrix(py, pts.len(), 2, |i, j| pts[i][j])
 }
+
+static JSON_LOADS: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static JSON_DUMPS: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+
+/// A parameter dict as JSON text (`json.dumps`, no NaN), for the parsers of
+/// `Model.from_params` and `LateralModel.from_params`; a dict that is not JSON
+/// raises `icub_walk.ParameterError`.
+pub fn params_json_text(py: Python<'_>, params: &Bound<'_, PyAny>) -> PyResult<String> {
+    let dumps = JSON_DUMPS.import(py, "json", "dumps")?;
+    let kwargs = pyo3::types::PyDict::new(py);
+    kwargs.set_item("allow_nan", false)?;
+    dumps.call((params,), Some(&kwargs)).and_then(|s| s.extract()).map_err(|e| {
+        crate::errors::parameter_error_msg(py, format!("parameters are not JSON-serialisable: {}", e.value(py)))
+    })
+}
+
+/// JSON text as a new Python object (`json.loads`): the `params` getters.
+pub fn json_loads<'py>(py: Python<'py>, text: String) -> PyResult<Bound<'py, PyAny>> {
+    JSON_LOADS.import(py, "json", "loads")?.call1((text,))
+}

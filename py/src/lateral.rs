@@ -6,14 +6,10 @@ use icub_dynamics::nalgebra::Vector4;
 use icub_dynamics::{LATERAL_JOINT_NAMES, LateralModel as RsLateral, LateralParams, lateral_relabel};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
 use crate::conv::{out_points, out_smatrix, out_vec2, out_vecn, vecn};
 use crate::errors;
-
-static JSON_LOADS: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
-static JSON_DUMPS: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 
 fn phi4(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vector4<f64>> {
     vecn::<4>(obj, name)
@@ -64,12 +60,7 @@ impl LateralModel {
     /// Builds a model from a parameter dict with the layout of ``LateralModel.params``.
     #[classmethod]
     fn from_params(_cls: &Bound<'_, pyo3::types::PyType>, py: Python<'_>, params: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let dumps = JSON_DUMPS.import(py, "json", "dumps")?;
-        let kwargs = PyDict::new(py);
-        kwargs.set_item("allow_nan", false)?;
-        let text: String = dumps.call((params,), Some(&kwargs)).and_then(|s| s.extract()).map_err(|e| {
-            errors::parameter_error_msg(py, format!("parameters are not JSON-serialisable: {}", e.value(py)))
-        })?;
+        let text = crate::conv::params_json_text(py, params)?;
         let params = LateralParams::from_json_str(&text).map_err(|e| errors::param_error(py, &e))?;
         build(py, params)
     }
@@ -77,7 +68,7 @@ impl LateralModel {
     /// The validated parameters as a new dict (the JSON file layout; SI units, radians).
     #[getter]
     fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        JSON_LOADS.import(py, "json", "loads")?.call1((self.inner.params().to_json_string(),))
+        crate::conv::json_loads(py, self.inner.params().to_json_string())
     }
 
     /// The four lumped links, as a list of dicts in coordinate order.

@@ -14,7 +14,6 @@ use std::path::PathBuf;
 use icub_dynamics::{JOINT_NAMES, Model as RsModel, Params};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
 mod control;
@@ -26,9 +25,6 @@ mod sim;
 mod sweep;
 
 use conv::{out_mat6, out_points, out_vec2, out_vec6, vec6};
-
-static JSON_LOADS: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
-static JSON_DUMPS: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 
 /// The sagittal iCub in single support (SPEC section 2): six joints, SI units, radians.
 ///
@@ -80,12 +76,7 @@ impl Model {
     /// (the JSON file format). Validated like ``from_file``.
     #[classmethod]
     fn from_params(_cls: &Bound<'_, pyo3::types::PyType>, py: Python<'_>, params: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let dumps = JSON_DUMPS.import(py, "json", "dumps")?;
-        let kwargs = PyDict::new(py);
-        kwargs.set_item("allow_nan", false)?;
-        let text: String = dumps.call((params,), Some(&kwargs)).and_then(|s| s.extract()).map_err(|e| {
-            errors::parameter_error_msg(py, format!("parameters are not JSON-serialisable: {}", e.value(py)))
-        })?;
+        let text = crate::conv::params_json_text(py, params)?;
         let params = Params::from_json_str(&text).map_err(|e| errors::param_error(py, &e))?;
         build(py, params)
     }
@@ -95,7 +86,7 @@ impl Model {
     /// Changing the dict does not change the model; pass it to ``Model.from_params``.
     #[getter]
     fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        JSON_LOADS.import(py, "json", "loads")?.call1((self.inner.params().to_json_string(),))
+        crate::conv::json_loads(py, self.inner.params().to_json_string())
     }
 
     /// The six lumped links of the dynamics, as a list of dicts in coordinate order.

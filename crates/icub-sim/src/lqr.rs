@@ -13,7 +13,7 @@
 //! the controller predicts the velocity jump; it never measures rates).
 
 use icub_control::{IntegralLqrController, IntegralWeights, c2d, integral_lqr, nalgebra::DMatrix, reduced_observer};
-use icub_dynamics::nalgebra::{Matrix6, Vector6};
+use icub_dynamics::nalgebra::{Matrix6, SMatrix, SVector, Vector6};
 use icub_dynamics::{Model, relabel_matrix};
 use serde::{Deserialize, Serialize};
 
@@ -64,6 +64,42 @@ impl Default for LqrParams {
     }
 }
 
+/// Diagonal weights of the section 7 design (eq. 236-239): positions, rates, integrators, inputs.
+pub(crate) struct DiagonalWeights<'a, const N: usize> {
+    pub qp: &'a [f64; N],
+    pub qv: &'a [f64; N],
+    pub qi: &'a [f64; N],
+    pub r: &'a [f64; N],
+}
+
+/// Report section 7 on any plane's linearisation `ẋ = A x + B u` (`x = (q − x1_op, q̇)`,
+/// N angles, N inputs): zero-order hold at `dt_s`, the LQR with integral action, the
+/// reduced-order observer with `F = observer_pole · I`, as the fixed-size runtime
+/// controller about `x1_op`. Also returns the bound on the closed loop's spectral radius.
+pub(crate) fn observer_integral_lqr<const N: usize, const S: usize>(
+    a: &SMatrix<f64, S, S>,
+    b: &SMatrix<f64, S, N>,
+    w: &DiagonalWeights<'_, N>,
+    observer_pole: f64,
+    dt_s: f64,
+    x1_op: &SVector<f64, N>,
+) -> Result<(IntegralLqrController<N, N>, f64), icub_control::ControlError> {
+    let a = DMatrix::from_column_slice(S, S, a.as_slice());
+    let b = DMatrix::from_column_slice(S, N, b.as_slice());
+    let (phi, gamma) = c2d(&a, &b, dt_s)?;
+    let weights = IntegralWeights {
+        qp: w.qp.to_vec().into(),
+        qv: w.qv.to_vec().into(),
+        qi: w.qi.to_vec().into(),
+        r: DMatrix::from_diagonal(&w.r.to_vec().into()),
+    };
+    let lqr = integral_lqr(&phi, &gamma, N, &weights)?;
+    let observer = reduced_observer(&phi, &gamma, N, &(DMatrix::identity(N, N) * observer_pole))?;
+    let mut inner = IntegralLqrController::<N, N>::new(&lqr, &observer)?;
+    inner.set_operating_point(x1_op);
+    Ok((inner, lqr.spectral_radius_bound))
+}
+
 /// Why the design failed.
 #[derive(Debug, thiserror::Error)]
 pub enum LqrDesignError {
@@ -98,23 +134,11 @@ impl LqrController {
         }
         let q0 = Vector6::from(p.q0_rad);
         let lin = model.linearize(&q0)?;
-        let a = DMatrix::from_column_slice(12, 12, lin.a.as_slice());
-        let b = DMatrix::from_column_slice(12, 6, lin.b.as_slice());
-        let (phi, gamma) = c2d(&a, &b, dt_s)?;
-        let weights = IntegralWeights {
-            qp: p.qp.to_vec().into(),
-            qv: p.qv.to_vec().into(),
-            qi: p.qi.to_vec().into(),
-            r: DMatrix::from_diagonal(&p.r.to_vec().into()),
-        };
-        let lqr = integral_lqr(&phi, &gamma, 6, &weights)?;
-        let f = DMatrix::identity(6, 6) * p.observer_pole;
-        let observer = reduced_observer(&phi, &gamma, 6, &f)?;
-        let mut inner = IntegralLqrController::<6, 6>::new(&lqr, &observer)?;
+        let weights = DiagonalWeights { qp: &p.qp, qv: &p.qv, qi: &p.qi, r: &p.r };
+        let (mut inner, _) = observer_integral_lqr(&lin.a, &lin.b, &weights, p.observer_pole, dt_s, &q0)?;
         if p.prefilter_tau_s.iter().any(|&t| t != 0.0) {
             inner = inner.with_prefilter(&Vector6::from(p.prefilter_tau_s), dt_s)?;
         }
-        inner.set_operating_point(&q0);
         let relabel_map = relabel_matrix();
         Ok(LqrController {
             model: model.clone(),

@@ -17,7 +17,7 @@
 //! the rest of the period pulls the barely lifting rear foot back onto the
 //! ground. Robots do the same with a foot-contact switch.
 
-use icub_dynamics::nalgebra::{Vector2, Vector6};
+use icub_dynamics::nalgebra::{SVector, Vector2, Vector6};
 use icub_dynamics::{ImpactValidity, Model};
 
 use crate::controller::{Controller, Measurement};
@@ -391,10 +391,14 @@ pub fn simulate_with(
 }
 
 /// Clips a command at the torque limits (when `clip`); reports which joints exceeded them.
-fn saturate(cmd: &Vector6<f64>, limits: &[Option<f64>; 6], clip: bool) -> (Vector6<f64>, [bool; 6]) {
+pub(crate) fn saturate<const N: usize>(
+    cmd: &SVector<f64, N>,
+    limits: &[Option<f64>; N],
+    clip: bool,
+) -> (SVector<f64, N>, [bool; N]) {
     let mut tau = *cmd;
-    let mut hit = [false; 6];
-    for i in 0..6 {
+    let mut hit = [false; N];
+    for i in 0..N {
         if let Some(lim) = limits[i]
             && cmd[i].abs() > lim
         {

@@ -16,10 +16,12 @@
 //! loop of similar bandwidth; the torque peaks of the weight shift stay far inside
 //! the 37 N m limits (stated by the `static_walk_both_planes` run).
 
-use icub_control::{IntegralLqrController, IntegralWeights, c2d, integral_lqr, nalgebra::DMatrix, reduced_observer};
+use icub_control::IntegralLqrController;
 use icub_dynamics::nalgebra::{Matrix4, Vector4};
 use icub_dynamics::{LateralModel, lateral_relabel};
 use serde::{Deserialize, Serialize};
+
+use crate::lqr::{DiagonalWeights, observer_integral_lqr};
 
 /// Design parameters of the lateral loop (SI units, rad).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -80,20 +82,9 @@ impl LateralLqr {
             });
         }
         let lin = model.linearize(&phi0)?;
-        let a = DMatrix::from_column_slice(8, 8, lin.a.as_slice());
-        let b = DMatrix::from_column_slice(8, 4, lin.b.as_slice());
-        let (phi, gamma) = c2d(&a, &b, dt_s)?;
-        let weights = IntegralWeights {
-            qp: p.qp.to_vec().into(),
-            qv: p.qv.to_vec().into(),
-            qi: p.qi.to_vec().into(),
-            r: DMatrix::from_diagonal(&p.r.to_vec().into()),
-        };
-        let lqr = integral_lqr(&phi, &gamma, 4, &weights)?;
-        let spectral_radius_bound = lqr.spectral_radius_bound;
-        let observer = reduced_observer(&phi, &gamma, 4, &(DMatrix::identity(4, 4) * p.observer_pole))?;
-        let mut inner = IntegralLqrController::<4, 4>::new(&lqr, &observer)?;
-        inner.set_operating_point(&phi0);
+        let weights = DiagonalWeights { qp: &p.qp, qv: &p.qv, qi: &p.qi, r: &p.r };
+        let (inner, spectral_radius_bound) =
+            observer_integral_lqr(&lin.a, &lin.b, &weights, p.observer_pole, dt_s, &phi0)?;
         let e = Matrix4::identity();
         let relabel_map = Matrix4::from_columns(&[
             lateral_relabel(&e.column(0).into_owned()),

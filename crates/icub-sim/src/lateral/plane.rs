@@ -22,7 +22,7 @@ use crate::lateral::lqr::LateralLqr;
 use crate::lateral::support::{Footprint, Margins, Sole, margins};
 use crate::lateral::weight_shift::WeightShift;
 use crate::record::{ImpactEvent, LateralSample, LateralSummary, Outcome, Recorder, Sample};
-use crate::sim::{Companion, RUNAWAY_STATE};
+use crate::sim::{Companion, RUNAWAY_STATE, saturate};
 use crate::swing_foot::{BaseMotion, FootBody, FootState, SwingFootDesign, SwingFootLoop};
 
 /// The lateral co-simulation; build with [`LateralPlane::new`].
@@ -250,22 +250,6 @@ impl LateralPlane {
         let m = if double { margins(&[f0, f1], &self.sole, com_xy) } else { margins(&[stance], &self.sole, com_xy) };
         ([p0, p1], m)
     }
-}
-
-fn saturate(cmd: &Vector4<f64>, limits: &[Option<f64>; 4], clip: bool) -> (Vector4<f64>, [bool; 4]) {
-    let mut tau = *cmd;
-    let mut hit = [false; 4];
-    for i in 0..4 {
-        if let Some(lim) = limits[i]
-            && cmd[i].abs() > lim
-        {
-            hit[i] = true;
-            if clip {
-                tau[i] = lim * cmd[i].signum();
-            }
-        }
-    }
-    (tau, hit)
 }
 
 impl Companion for LateralPlane {
