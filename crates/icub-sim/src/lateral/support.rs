@@ -59,26 +59,43 @@ fn cross(o: Vector2<f64>, a: Vector2<f64>, b: Vector2<f64>) -> f64 {
 
 /// Convex hull, counter-clockwise, of at most a few points (monotone chain).
 pub fn convex_hull(points: &[Vector2<f64>]) -> Vec<Vector2<f64>> {
-    let mut p: Vec<Vector2<f64>> = points.to_vec();
-    p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
-    p.dedup();
-    if p.len() < 3 {
-        return p;
-    }
-    let mut hull: Vec<Vector2<f64>> = Vec::with_capacity(2 * p.len());
-    for pass in 0..2 {
-        let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &Vector2<f64>>> =
-            if pass == 0 { Box::new(p.iter()) } else { Box::new(p.iter().rev()) };
-        for &q in iter {
-            while hull.len() >= start + 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0 {
-                hull.pop();
-            }
-            hull.push(q);
+    let mut p = points.to_vec();
+    let mut out = vec![Vector2::zeros(); 2 * p.len()];
+    let n = hull_into(&mut p, &mut out);
+    out.truncate(n);
+    out
+}
+
+/// The monotone-chain hull of `p` (sorted in place) into `out` (room for `2 p.len()`
+/// points), counter-clockwise; returns the number of hull points. No allocation.
+fn hull_into(p: &mut [Vector2<f64>], out: &mut [Vector2<f64>]) -> usize {
+    p.sort_unstable_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    let mut m = 0usize;
+    for i in 0..p.len() {
+        if i == 0 || p[i] != p[m - 1] {
+            p[m] = p[i];
+            m += 1;
         }
-        hull.pop();
     }
-    hull
+    let p = &p[..m];
+    if m < 3 {
+        out[..m].copy_from_slice(p);
+        return m;
+    }
+    let mut k = 0usize;
+    for pass in 0..2 {
+        let start = k;
+        for idx in 0..m {
+            let q = if pass == 0 { p[idx] } else { p[m - 1 - idx] };
+            while k >= start + 2 && cross(out[k - 2], out[k - 1], q) <= 0.0 {
+                k -= 1;
+            }
+            out[k] = q;
+            k += 1;
+        }
+        k -= 1;
+    }
+    k
 }
 
 fn distance_to_segment(p: Vector2<f64>, a: Vector2<f64>, b: Vector2<f64>) -> f64 {
@@ -89,10 +106,22 @@ fn distance_to_segment(p: Vector2<f64>, a: Vector2<f64>, b: Vector2<f64>) -> f64
 
 /// The margins of `com` (m, `(x, y)`) over the hull of the given soles.
 pub fn margins(feet: &[Footprint], sole: &Sole, com: Vector2<f64>) -> Margins {
-    let corners: Vec<Vector2<f64>> = feet.iter().flat_map(|f| f.corners(sole)).collect();
-    let hull = convex_hull(&corners);
+    // One or two feet (a walk): their corners and hull on the stack; more go through the heap.
+    let mut corners = [Vector2::zeros(); 8];
+    let mut buf = [Vector2::zeros(); 16];
+    let heap;
+    let hull: &[Vector2<f64>] = if feet.len() <= 2 {
+        for (k, f) in feet.iter().enumerate() {
+            corners[4 * k..4 * k + 4].copy_from_slice(&f.corners(sole));
+        }
+        let n = hull_into(&mut corners[..4 * feet.len()], &mut buf);
+        &buf[..n]
+    } else {
+        heap = convex_hull(&feet.iter().flat_map(|f| f.corners(sole)).collect::<Vec<_>>());
+        &heap
+    };
     let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
-    for c in &hull {
+    for c in hull {
         x0 = x0.min(c.x);
         x1 = x1.max(c.x);
         y0 = y0.min(c.y);
@@ -143,5 +172,8 @@ mod tests {
         assert!(margins(&[a], &SOLE, mid).polygon_m < 0.0);
         let hull = convex_hull(&[a.corners(&SOLE), b.corners(&SOLE)].concat());
         assert_eq!(hull.len(), 6, "two offset rectangles: six hull corners");
+        // Three feet take the heap path and agree with the two-foot polygon they contain.
+        let three = margins(&[a, b, a], &SOLE, mid);
+        assert_eq!(three, m);
     }
 }
