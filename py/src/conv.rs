@@ -255,3 +255,20 @@ pub fn params_json_text(py: Python<'_>, params: &Bound<'_, PyAny>) -> PyResult<S
 pub fn json_loads<'py>(py: Python<'py>, text: String) -> PyResult<Bound<'py, PyAny>> {
     JSON_LOADS.import(py, "json", "loads")?.call1((text,))
 }
+
+/// A 1-D argument of any length as its entries (finite; the error names the first bad one).
+pub fn reals(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<f64>> {
+    let py = obj.py();
+    let shape: Vec<usize> = match NP_ASARRAY.import(py, "numpy", "asarray")?.call1((obj,)) {
+        Ok(a) if !obj.is_instance_of::<PyString>() => a.getattr("shape")?.extract()?,
+        // Not an array at all: the converter says why.
+        _ => return to_f64_array(obj, name, &[1]).map(|_| Vec::new()),
+    };
+    let [n] = shape[..] else {
+        return Err(bad_array(format!("{name}: expected a 1-D array, got shape {}", shape_str(&shape))));
+    };
+    let a = to_f64_array(obj, name, &[n])?;
+    let v: Vec<f64> = a.readonly().as_array().iter().copied().collect();
+    check_finite(name, &v, |i| format!("[{i}]"))?;
+    Ok(v)
+}

@@ -24,6 +24,7 @@ mod lateral;
 mod sim;
 mod simulator;
 mod sweep;
+mod user;
 mod vector;
 
 use conv::{out_mat6, out_points, out_vec2, out_vec6, vec6};

@@ -4,7 +4,13 @@
 
 use icub_sim::analysis::tracking::TrackingReport;
 use icub_sim::io::log::{LateralSummaryMsg, McapRecorder, SummaryMsg};
-use icub_sim::io::scenario::{BUILTIN, Scenario, ScenarioError};
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+use icub_sim::control::Controller;
+use icub_sim::gait::{GaitStart, TableReference};
+use icub_sim::io::scenario::{BUILTIN, Overrides, RunReport, Scenario, ScenarioError};
 use icub_sim::record::fields::{Json, Kind, Shape, Table, Topics};
 use icub_sim::record::tables::{impact_table, sample_table};
 use icub_sim::record::{Contact, MemoryRecorder, Support};
@@ -15,6 +21,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 
 use crate::errors::scenario_error;
+use crate::user::{PyController, table_reference};
 
 /// The per-record arrays of `records` by the fields of `table`, into `d`: one array per
 /// field, the record count first, then the field's shape (float64, or int64 for
@@ -70,6 +77,50 @@ fn message_dict<'py, T: serde::Serialize>(py: Python<'py>, msg: &T) -> PyResult<
     py.import("json")?.call_method1("loads", (text,))
 }
 
+/// A scenario argument as the scenario and the folder its relative paths start from.
+fn load_scenario(py: Python<'_>, scenario: &Bound<'_, PyAny>) -> PyResult<(Scenario, Option<PathBuf>)> {
+    let from_file = |name: String| {
+        let (sc, path) = py.detach(|| Scenario::load(&name)).map_err(|e| scenario_error(py, &e))?;
+        Ok((sc, path.and_then(|p| p.parent().map(|d| d.to_path_buf()))))
+    };
+    if let Ok(s) = scenario.cast::<PyString>() {
+        from_file(s.extract()?)
+    } else if scenario.is_instance_of::<PyDict>() {
+        let json = py.import("json")?.call_method1("dumps", (scenario,))?;
+        let text: String = json.extract()?;
+        Ok((Scenario::from_json_str(&text, "scenario dict").map_err(|e| scenario_error(py, &e))?, None))
+    } else if let Ok(p) = scenario.extract::<PathBuf>() {
+        from_file(p.to_string_lossy().into_owned())
+    } else {
+        Err(PyTypeError::new_err(format!(
+            "scenario: expected a built-in name, a path or a dict, got {}",
+            scenario.get_type().name()?
+        )))
+    }
+}
+
+/// Builds the scenario with the caller's reference and controller in place of its
+/// own, and runs it into memory (and the log).
+fn run(
+    sc: &Scenario,
+    base: Option<&Path>,
+    log: Option<McapRecorder<BufWriter<File>>>,
+    table: Option<TableReference>,
+    controller: Option<Box<dyn Controller>>,
+) -> Result<(RunReport, MemoryRecorder), ScenarioError> {
+    let gait = table.map(|t| {
+        let (q0, qd0) = t.start();
+        GaitStart { reference: Box::new(t), q0, qd0 }
+    });
+    let built = sc.build_with(base, Overrides { controller, gait })?;
+    let mut rec = MemoryRecorder::default();
+    let report = match log {
+        Some(log) => Scenario::run_built(built, &mut (&mut rec, log)),
+        None => Scenario::run_built(built, &mut rec),
+    }?;
+    Ok((report, rec))
+}
+
 /// Runs a scenario and returns its record: the raw form of ``icub_walk.simulate``
 /// (which makes a ``SimResult`` of it).
 ///
@@ -91,46 +142,34 @@ fn message_dict<'py, T: serde::Serialize>(py: Python<'py>, msg: &T) -> PyResult<
 ///
 /// Raises ``icub_walk.ScenarioError`` (a ``ValueError``) naming the key for a bad scenario.
 #[pyfunction]
-#[pyo3(signature = (scenario, *, mcap = None))]
+#[pyo3(signature = (scenario, *, mcap = None, controller = None, controller_qdd = false, reference = None))]
 pub fn simulate<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
     mcap: Option<std::path::PathBuf>,
+    controller: Option<&Bound<'py, PyAny>>,
+    controller_qdd: bool,
+    reference: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (sc, base) = if let Ok(s) = scenario.cast::<PyString>() {
-        let name: String = s.extract()?;
-        let (sc, path) = py.detach(|| Scenario::load(&name)).map_err(|e| scenario_error(py, &e))?;
-        (sc, path.and_then(|p| p.parent().map(|d| d.to_path_buf())))
-    } else if scenario.is_instance_of::<PyDict>() {
-        let json = py.import("json")?.call_method1("dumps", (scenario,))?;
-        let text: String = json.extract()?;
-        (Scenario::from_json_str(&text, "scenario dict").map_err(|e| scenario_error(py, &e))?, None)
-    } else if let Ok(p) = scenario.extract::<std::path::PathBuf>() {
-        let name = p.to_string_lossy().into_owned();
-        let (sc, path) = py.detach(|| Scenario::load(&name)).map_err(|e| scenario_error(py, &e))?;
-        (sc, path.and_then(|p| p.parent().map(|d| d.to_path_buf())))
-    } else {
-        return Err(PyTypeError::new_err(format!(
-            "scenario: expected a built-in name, a path or a dict, got {}",
-            scenario.get_type().name()?
-        )));
-    };
+    let (sc, base) = load_scenario(py, scenario)?;
+    let table = reference.map(table_reference).transpose()?;
+    let user = controller.map(|c| PyController::new(c, controller_qdd)).transpose()?;
     let log = match mcap {
         Some(path) => {
             Some(py.detach(|| McapRecorder::create(&path)).map_err(|e| PyOSError::new_err(format!("mcap: {e}")))?)
         }
         None => None,
     };
-    let (report, rec) = py
-        .detach(|| {
-            let mut rec = MemoryRecorder::default();
-            match log {
-                Some(log) => sc.run_report(base.as_deref(), &mut (&mut rec, log)),
-                None => sc.run_report(base.as_deref(), &mut rec),
-            }
-            .map(|r| (r, rec))
-        })
-        .map_err(|e: ScenarioError| scenario_error(py, &e))?;
+    let mut raised = None;
+    let result = match user {
+        // A Python controller needs the GIL at every period: the run keeps it.
+        Some((c, r)) => {
+            raised = Some(r);
+            run(&sc, base.as_deref(), log, table, Some(Box::new(c)))
+        }
+        None => py.detach(|| run(&sc, base.as_deref(), log, table, None)),
+    };
+    let (report, rec) = result.map_err(|e: ScenarioError| scenario_error(py, &e))?;
     let out = PyDict::new(py);
     record_arrays(py, &sample_table::<6, Contact>(), &rec.samples, &out)?;
     let impacts = impact_table();
@@ -152,6 +191,8 @@ pub fn simulate<'py>(
         }
         None => out.set_item("lateral", py.None())?,
     }
+    let err = raised.and_then(|r| r.borrow_mut().take()).map(|e| e.into_value(py).into_any());
+    out.set_item("controller_error", err)?;
     Ok(out)
 }
 

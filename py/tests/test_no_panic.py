@@ -76,6 +76,42 @@ def test_scenario_functions(tmp_path):
     call(iw.simulate, "fast_static_pd", mcap=str(tmp_path))
 
 
+def test_user_controllers_and_references(tmp_path):
+    """Odd controllers (returning odd values, raising odd exceptions, with odd
+    methods) and odd reference tables: an ordinary exception or a run, never a panic."""
+    sc = iw.scenario("hold_pinned")
+    sc["sim"]["duration_s"] = 0.02
+
+    class Odd:
+        def __init__(self, out, on_impact=None):
+            self.out = out
+            if on_impact is not None:
+                self.on_impact = on_impact
+
+        def update(self, *args):
+            if isinstance(self.out, BaseException):
+                raise self.out
+            return self.out
+
+    outs = [np.full(6, v) for v in ODD_FLOATS] + [None, [], {}, "x", np.zeros((6, 1)), np.zeros(7),
+                                                  np.array([1j] * 6), object(), ValueError("v"), RecursionError()]
+    for out in outs:
+        call(iw.simulate, sc, controller=Odd(out))
+        call(iw.simulate, sc, controller=Odd(np.zeros(6), on_impact=42), mcap=tmp_path / "odd.mcap")
+    for update in (None, 1, "update", lambda: None, lambda *a, **k: np.zeros(6)):
+        call(iw.simulate, sc, controller=type("C", (), {"update": update})())
+    rows = [np.zeros((n, 6)) for n in (0, 1, 2, 3)] + [np.full((3, 6), v) for v in ODD_FLOATS]
+    times = [[], [0.0], [0.0, 1.0, 2.0], [0.0, 0.0, 0.0], [math.nan] * 3, [0.0, 1e-300, 2e-300],
+             [-1e300, 0.0, 1e300], [0.0, 1.0, math.inf], np.zeros((3, 1)), "abc"]
+    for t in times:
+        for q in rows:
+            for extra in ({}, {"periodic": True}, {"qd": q}, {"qd": q, "qdd": q}, {"time": "step"}, {"periodic": 1.5}):
+                call(iw.simulate, sc, reference={"t_s": t, "q": q, **extra})
+                call(iw.simulate, sc, reference=[{"t_s": t, "q": q, **extra}])
+    for ref in (None, 1, [None], [[]], {1: 2}, {"t_s": None, "q": None}, [{"t_s": [0, 1], "q": np.zeros((2, 6))}] * 1000):
+        call(iw.simulate, sc, reference=ref)
+
+
 def test_read_mcap_of_damaged_logs(tmp_path, rng):
     path = tmp_path / "ok.mcap"
     iw.simulate({**iw.scenario("fast_static_pd"), "sim": {"duration_s": 0.2, "ground": False}}, mcap=path)

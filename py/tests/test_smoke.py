@@ -20,9 +20,20 @@ def test_exception_tree():
     assert not issubclass(iw.DynamicsError, ValueError)
     for cls in (iw.ControlError, iw.ScenarioError, iw.LogError):
         assert issubclass(cls, iw.IcubWalkError) and issubclass(cls, ValueError), cls
+    # a user's controller that raised is not bad input to icub_walk
+    assert issubclass(iw.ControllerError, iw.IcubWalkError)
+    assert not issubclass(iw.ControllerError, ValueError)
     errors = [v for v in vars(iw).values() if isinstance(v, type) and issubclass(v, BaseException)]
     assert sorted(c.__name__ for c in errors) == sorted(
-        ["IcubWalkError", "ParameterError", "DynamicsError", "ControlError", "ScenarioError", "LogError"]
+        [
+            "IcubWalkError",
+            "ParameterError",
+            "DynamicsError",
+            "ControlError",
+            "ScenarioError",
+            "LogError",
+            "ControllerError",
+        ]
     )
     for cls in errors:
         assert cls.__module__ == "icub_walk"

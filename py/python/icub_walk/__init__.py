@@ -58,7 +58,7 @@ not a run log :class:`LogError` (both ``ValueError`` too). Every one of them is
 an :class:`IcubWalkError`.
 """
 
-from ._errors import ControlError, DynamicsError, IcubWalkError, LogError, ParameterError, ScenarioError
+from ._errors import ControlError, ControllerError, DynamicsError, IcubWalkError, LogError, ParameterError, ScenarioError
 from ._interop import closed_loop, to_statespace
 from ._mcap import read_mcap
 from ._native import (
@@ -87,6 +87,7 @@ __all__ = [
     "JOINT_NAMES",
     "LATERAL_JOINT_NAMES",
     "ControlError",
+    "ControllerError",
     "DynamicsError",
     "IcubWalkError",
     "LateralModel",

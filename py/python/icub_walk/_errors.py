@@ -5,7 +5,9 @@ They are defined in Python so that :class:`ParameterError` can subclass both
 imports them from here to raise them (see ``py/src/errors.rs`` for the mapping).
 """
 
-__all__ = ["IcubWalkError", "ParameterError", "DynamicsError", "ControlError", "ScenarioError", "LogError"]
+from typing import Any
+
+__all__ = ["IcubWalkError", "ParameterError", "DynamicsError", "ControlError", "ScenarioError", "LogError", "ControllerError"]
 
 
 class IcubWalkError(Exception):
@@ -57,3 +59,18 @@ class LogError(IcubWalkError, ValueError):
     """
 
     __module__ = "icub_walk"
+
+
+class ControllerError(IcubWalkError):
+    """A controller given to :func:`simulate` raised, or returned something other
+    than six finite torques. The run ended at that period (outcome
+    ``controller_failed``); its log keeps every period before. ``result`` holds
+    the :class:`SimResult` up to there; the controller's own exception is the
+    ``__cause__``.
+    """
+
+    __module__ = "icub_walk"
+
+    def __init__(self, message: str, result: Any = None) -> None:
+        super().__init__(message)
+        self.result = result

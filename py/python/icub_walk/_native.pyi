@@ -158,11 +158,17 @@ def simulate(
     scenario: Union[str, os.PathLike[str], Mapping[str, Any]],
     *,
     mcap: Union[str, os.PathLike[str], None] = None,
+    controller: Any = None,
+    controller_qdd: bool = False,
+    reference: Optional[Mapping[str, Any]] = None,
 ) -> dict[str, Any]:
     """Runs a scenario (built-in name, TOML path or dict); returns arrays and a summary.
 
-    ``mcap``: also write the MCAP run log there. ``icub_walk.simulate`` wraps this
-    in a ``SimResult``.
+    ``mcap``: also write the MCAP run log there. ``controller``: an object with
+    ``update(t_s, q, qd, q_ref, qd_ref[, qdd_ref])`` (``controller_qdd``: pass
+    ``qdd_ref``); ``reference``: a dict of arrays. ``controller_error`` in the
+    result holds what the controller raised, or None. ``icub_walk.simulate``
+    wraps this in a ``SimResult``.
     """
 
 def record_layout() -> dict[str, list[dict[str, Any]]]:

@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
+import inspect
 import os
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field, fields
-from typing import Any, Optional, Union
+from typing import Any, Callable, Optional, Union
 
 import numpy as np
 from numpy.typing import NDArray
 
 from . import _native
+from ._errors import ControllerError
 
 __all__ = ["SimResult", "simulate"]
 
@@ -196,10 +198,29 @@ class SimResult:
         )
 
 
+def _takes_qdd(update: Any) -> bool:
+    """Whether ``update`` accepts a sixth positional argument (``qdd_ref``)."""
+    try:
+        params = inspect.signature(update).parameters.values()
+    except (TypeError, ValueError):  # a builtin without a signature: the five arguments
+        return False
+    positional = [p for p in params if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]
+    return any(p.kind == p.VAR_POSITIONAL for p in params) or len(positional) >= 6
+
+
+class _Function:
+    """A plain function ``f(t_s, q, qd, q_ref, qd_ref[, qdd_ref]) -> tau`` as a controller."""
+
+    def __init__(self, f: Callable[..., Any]) -> None:
+        self.update = f
+
+
 def simulate(
     scenario: Union[str, os.PathLike[str], Mapping[str, Any]],
     *,
     mcap: Union[str, os.PathLike[str], None] = None,
+    controller: Any = None,
+    reference: Optional[Mapping[str, Any]] = None,
 ) -> SimResult:
     """Runs a scenario and returns its record as a :class:`SimResult`.
 
@@ -209,8 +230,48 @@ def simulate(
     dict of a built-in one to edit). ``mcap``: also write the MCAP log there,
     as the ``icub-sim`` CLI does (read it back with :func:`read_mcap`).
 
-    The run releases the GIL. Raises :class:`ScenarioError` (a ``ValueError``)
-    naming the key for a bad scenario, ``TypeError`` for another argument type,
-    ``OSError`` if the log cannot be created.
+    ``controller``: your own controller in place of the scenario's
+    ``[controller]``: an object whose ``update(t_s, q, qd, q_ref, qd_ref)``
+    returns the joint torques (6,) in N m for the measured angles ``q`` (rad) and
+    rates ``qd`` (rad/s) and the reference; if ``update`` takes a sixth argument
+    it also gets the reference's accelerations ``qdd_ref`` (rad/s^2). Optional
+    methods: ``on_impact(q_before, qd_before, q_after, qd_after)`` at a
+    touchdown (after: relabelled, the new stance leg first) and
+    ``applied(tau)``, the torque the plant got at the period's start (clipped at
+    the limits; after a touchdown inside the period, ``update`` is called again
+    and its torque held for the rest of the period). A plain
+    function is taken as ``update``. It is called every control period with the
+    GIL held.
+
+    ``reference``: a reference from arrays in place of the scenario's
+    ``[gait]``: a dict with ``t_s`` (n,) s strictly increasing, ``q`` (n, 6)
+    rad, optionally ``qd`` (n, 6) rad/s and ``qdd`` (n, 6) rad/s^2, ``periodic``
+    (bool: the last row equals the first, and the reference repeats) and
+    ``time`` (``"run"``, the default: the run's clock; ``"step"``: restarting at
+    every touchdown). Splined: angles only, a C2 cubic spline (natural or
+    periodic); with rates, the cubic Hermite; with accelerations too, the
+    quintic Hermite. The run starts from its first row unless the scenario's
+    ``[initial]`` says otherwise. The scenario's own controller (PD, LQR,
+    repetitive) tracks it unless ``controller`` is given too.
+
+    Without a Python controller the run releases the GIL. Raises
+    :class:`ScenarioError` (a ``ValueError``) naming the key for a bad scenario,
+    ``ValueError`` naming the key or row for a bad reference, ``TypeError`` for
+    another argument type, ``OSError`` if the log cannot be created, and
+    :class:`ControllerError` if the controller raised or returned a malformed
+    torque: the run ended there (outcome ``controller_failed``), its log keeps
+    every period before, the result so far is the error's ``result`` and the
+    controller's own exception its ``__cause__``.
     """
-    return SimResult.from_native(_native.simulate(scenario, mcap=mcap))
+    if controller is not None and not hasattr(controller, "update") and callable(controller):
+        controller = _Function(controller)
+    with_qdd = controller is not None and _takes_qdd(getattr(controller, "update", None))
+    raw = dict(
+        _native.simulate(scenario, mcap=mcap, controller=controller, controller_qdd=with_qdd, reference=reference)
+    )
+    raised = raw.pop("controller_error", None)
+    result = SimResult.from_native(raw)
+    if raised is not None:
+        err = ControllerError(result.summary["outcome_text"], result=result)
+        raise err from raised
+    return result

@@ -70,6 +70,12 @@ pub trait Controller<const N: usize = 6> {
     /// double support); `before` and `after` are the states either side (old and new
     /// labelling). Joint-indexed states must follow.
     fn on_impact(&mut self, _before: &Measurement<N>, _after: &Measurement<N>) {}
+    /// Why the controller cannot go on, once it cannot (one written in Python
+    /// raised, say): the loop checks after every call and ends the run with
+    /// [`crate::record::Outcome::ControllerFailed`]. Built-in controllers never fail.
+    fn failure(&self) -> Option<&str> {
+        None
+    }
 }
 
 /// What a controller's design needs to know of the run.

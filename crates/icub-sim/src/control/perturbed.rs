@@ -265,4 +265,8 @@ impl Controller for Perturbed {
         self.inner.on_impact(&b, &a);
         self.resample = true;
     }
+
+    fn failure(&self) -> Option<&str> {
+        self.inner.failure()
+    }
 }

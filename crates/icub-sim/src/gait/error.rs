@@ -9,9 +9,43 @@ pub enum GaitError {
     Unreachable { what: &'static str, distance_m: f64, reach_m: f64 },
     #[error("gait parameter `{field}` = {value} is invalid ({expected})")]
     InvalidParameter { field: &'static str, value: f64, expected: &'static str },
+    /// A reference table ([`super::table`]) that cannot be splined or sampled.
+    #[error(transparent)]
+    Table(#[from] TableError),
     /// The human gait's data or options ([`super::human`]).
     #[error(transparent)]
     Human(#[from] HumanGaitError),
+}
+
+/// Why a reference table cannot be splined ([`super::table`]), or a time it
+/// cannot be sampled at. `table` is the table's index in a per-step list.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum TableError {
+    #[error("reference{}: {rows} rows, at least {needed} are needed", at(.table))]
+    TooFewRows { table: Option<usize>, rows: usize, needed: usize },
+    #[error("reference{}: `{field}` has {rows} rows, `t_s` has {expected}", at(.table))]
+    RowCount { table: Option<usize>, field: &'static str, rows: usize, expected: usize },
+    #[error("reference{}: `{field}` row {row}, column {column}: {value} is not finite", at(.table))]
+    NonFinite { table: Option<usize>, field: &'static str, row: usize, column: usize, value: f64 },
+    #[error("reference{}: `t_s` row {row}: {time_s} s does not come after the row before it ({previous_s} s)", at(.table))]
+    NotIncreasing { table: Option<usize>, row: usize, time_s: f64, previous_s: f64 },
+    #[error("reference{}: periodic, but the last row of `{field}` is {gap:.3e} from the first (it must repeat it)", at(.table))]
+    NotClosed { table: Option<usize>, field: &'static str, gap: f64 },
+    #[error("reference{}: `qdd` needs `qd` too (the quintic Hermite meets both)", at(.table))]
+    AccelerationWithoutRate { table: Option<usize> },
+    #[error("reference: no tables")]
+    Empty,
+    #[error(
+        "reference sampled at {time_s} s, outside its table's {first_s}..{last_s} s (by more than its end interval)"
+    )]
+    Outside { time_s: f64, first_s: f64, last_s: f64 },
+    #[error("reference: step {step} began, but the per-step tables cover steps 0..{tables}")]
+    NoTableForStep { step: usize, tables: usize },
+}
+
+/// ` table 3` for a table of a per-step list, nothing for a single one.
+fn at(table: &Option<usize>) -> String {
+    table.map_or_else(String::new, |i| format!(" table {i}"))
 }
 
 /// Why a gait file or the options cannot make a human gait.

@@ -7,6 +7,7 @@
 //! | [`step`] | the IK step generator (the ground walks) |
 //! | [`static_gait`] | the report's static gait, Tables 1 and 2 |
 //! | [`human`] | Winter's human stride, filtered and scaled (report 8.5-8.6) |
+//! | [`table`] | a reference from a table of times and joint angles (splined) |
 //! | [`weight_shift`] | the frontal plane's weight shift, synchronised with the static gait |
 //! | [`signal`] | filters, splines and spectra for gait data |
 //! | [`error`] | why a gait cannot be built or sampled |
@@ -17,15 +18,18 @@ pub mod reference;
 pub mod signal;
 pub mod static_gait;
 pub mod step;
+pub mod table;
 pub mod weight_shift;
 
 use icub_dynamics::Model;
 use serde::{Deserialize, Serialize};
 
+pub use error::TableError;
 pub use human::{HumanGait, HumanGaitError, HumanGaitOptions};
 pub use reference::{GaitError, GaitStart, HoldParams, HoldPose, RefSample, Reference};
 pub use static_gait::{Interpolation, StaticGait, StaticGaitParams, Timing};
 pub use step::{StepGait, StepParams};
+pub use table::{Table, TableReference, TimeBase};
 pub use weight_shift::{WeightShift, WeightShiftError, parallel_legs};
 
 /// The `[gait]` table of a scenario: which gait, and its parameters. Each

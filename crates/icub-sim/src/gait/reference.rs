@@ -30,6 +30,13 @@ pub trait Reference {
     /// The reference `t_step_s` seconds after the current step began.
     fn sample(&self, t_step_s: f64) -> Result<RefSample, GaitError>;
 
+    /// The reference at run time `t_s`, `t_step_s` into the current step: what the
+    /// closed loop asks. By default the step's clock ([`Reference::sample`]); a
+    /// table on the run's clock ([`super::table`]) reads `t_s`.
+    fn sample_at(&self, _t_s: f64, t_step_s: f64) -> Result<RefSample, GaitError> {
+        self.sample(t_step_s)
+    }
+
     /// The period (s) of a periodic reference (a repeated stride), `None` otherwise.
     fn period_s(&self) -> Option<f64> {
         None

@@ -65,7 +65,7 @@ fn cubic_segment(h: f64, y0: f64, y1: f64, m0: f64, m1: f64, u: f64) -> [f64; 3]
 /// Solves a tridiagonal system in place (Thomas algorithm): `sub[i] x[i−1] +
 /// diag[i] x[i] + sup[i] x[i+1] = rhs[i]`; `rhs` becomes `x`. The systems here
 /// are strictly diagonally dominant, so no pivoting is needed.
-fn thomas(sub: &[f64], diag: &[f64], sup: &[f64], rhs: &mut [f64]) {
+pub(crate) fn thomas(sub: &[f64], diag: &[f64], sup: &[f64], rhs: &mut [f64]) {
     let n = rhs.len();
     if n == 0 {
         return;

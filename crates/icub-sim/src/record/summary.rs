@@ -29,6 +29,9 @@ pub enum Outcome {
     /// The lateral plane of a two-plane run failed ([`crate::run::frontal`]): it
     /// diverged or its reference could not be built.
     LateralFailed { reason: String },
+    /// The controller failed ([`crate::control::Controller::failure`]): a
+    /// user's controller raised or returned a malformed torque.
+    ControllerFailed { message: String },
 }
 
 impl Outcome {
@@ -44,6 +47,7 @@ impl Outcome {
             Outcome::Diverged => "diverged",
             Outcome::ReferenceFailed { .. } => "reference_failed",
             Outcome::LateralFailed { .. } => "lateral_failed",
+            Outcome::ControllerFailed { .. } => "controller_failed",
         }
     }
 }
@@ -64,6 +68,7 @@ impl std::fmt::Display for Outcome {
             Outcome::Diverged => write!(f, "diverged: non-finite or runaway state (|q|, |qd| above 1e6)"),
             Outcome::ReferenceFailed { message } => write!(f, "reference failed: {message}"),
             Outcome::LateralFailed { reason } => write!(f, "lateral plane failed: {reason}"),
+            Outcome::ControllerFailed { message } => write!(f, "controller failed: {message}"),
         }
     }
 }

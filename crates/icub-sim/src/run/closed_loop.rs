@@ -102,12 +102,15 @@ impl<'a> ClosedLoop<'a> {
     /// coupled plane, the statistics, then the integration. An outcome ends the run.
     fn period(&mut self, recorder: &mut dyn Recorder) -> Result<Option<Outcome>, SimError> {
         let (t, t_step) = (self.sim.t_s(), self.sim.t_step_s());
-        let r = match self.reference.sample(t_step) {
+        let r = match self.reference.sample_at(t, t_step) {
             Ok(r) => r,
             Err(e) => return Ok(Some(Outcome::ReferenceFailed { message: e.to_string() })),
         };
         let y = Measurement { q: self.sim.state().q, qd: self.sim.state().qd };
         let cmd = self.controller.update(t, &y, &r);
+        if let Some(failed) = self.controller_failed() {
+            return Ok(Some(failed));
+        }
         let (tau, saturated) = self.sim.saturate(&cmd);
         self.controller.applied(&tau);
         self.stats.add_torque(&cmd);
@@ -205,10 +208,15 @@ impl<'a> ClosedLoop<'a> {
         let r = self
             .reference
             .begin_step(self.sim.model(), self.sim.steps(), &e.q_plus, &e.qd_plus)
-            .and_then(|_| self.reference.sample(0.0))
+            .and_then(|_| self.reference.sample_at(e.t_s, 0.0))
             .map_err(|err| Outcome::ReferenceFailed { message: err.to_string() })?;
         let cmd = self.controller.update(e.t_s, &after, &r);
-        Ok(self.sim.saturate(&cmd).0)
+        self.controller_failed().map_or(Ok(self.sim.saturate(&cmd).0), Err)
+    }
+
+    /// The outcome of a controller that failed in its last call.
+    fn controller_failed(&self) -> Option<Outcome> {
+        self.controller.failure().map(|m| Outcome::ControllerFailed { message: m.to_string() })
     }
 
     /// The summary, recorded after the coupled plane's totals.

@@ -16,14 +16,14 @@ use crate::record::{ImpactEvent, JointTotals, LateralSummary, Outcome, Summary};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct OutcomeMsg {
     /// `completed`, `fell`, `slipped`, `foot_tipped`, `foot_lifted`, `impact_invalid`,
-    /// `diverged`, `reference_failed`, `lateral_failed`.
+    /// `diverged`, `reference_failed`, `lateral_failed`, `controller_failed`.
     pub name: String,
     /// Human-readable description.
     pub text: String,
     /// fell, lateral_failed: what happened.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
-    /// reference_failed: the gait's error.
+    /// reference_failed, controller_failed: the gait's or the controller's error.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub message: Option<String>,
     /// slipped: tangential ground force (N).
@@ -116,6 +116,7 @@ impl OutcomeMsg {
             Outcome::ImpactInvalid { validity } => m.validity = Some(validity_name(*validity).to_string()),
             Outcome::ReferenceFailed { message } => m.message = Some(message.clone()),
             Outcome::LateralFailed { reason } => m.reason = Some(reason.clone()),
+            Outcome::ControllerFailed { message } => m.message = Some(message.clone()),
         }
         m
     }
@@ -132,6 +133,7 @@ impl OutcomeMsg {
             "impact_invalid" => Outcome::ImpactInvalid { validity: parse_validity(self.validity.as_deref()?)? },
             "reference_failed" => Outcome::ReferenceFailed { message: self.message.clone()? },
             "lateral_failed" => Outcome::LateralFailed { reason: self.reason.clone()? },
+            "controller_failed" => Outcome::ControllerFailed { message: self.message.clone()? },
             _ => return None,
         })
     }

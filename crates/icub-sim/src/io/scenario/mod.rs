@@ -130,6 +130,16 @@ pub struct Built {
     pub lateral: Option<LateralPlane>,
 }
 
+/// What a caller supplies in place of a scenario's own tables ([`Scenario::build_with`]).
+#[derive(Default)]
+pub struct Overrides {
+    /// A controller in place of `[controller]` (one written in Python, say).
+    pub controller: Option<Box<dyn Controller>>,
+    /// A gait and its initial state in place of `[gait]` (a table reference, say);
+    /// `[initial]` still overrides the state.
+    pub gait: Option<GaitStart>,
+}
+
 /// Why a scenario cannot run. Every variant names the scenario (or its file).
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
@@ -237,14 +247,35 @@ impl Scenario {
     /// Each table builds its own part: [`GaitSpec::build`], [`ControllerSpec::build`],
     /// [`Perturbation`], [`LateralSpec::build`].
     pub fn build(&self, base_dir: Option<&Path>) -> Result<Built, ScenarioError> {
+        self.build_with(base_dir, Overrides::default())
+    }
+
+    /// [`Scenario::build`] with a caller's controller or gait in place of the
+    /// scenario's own; the rest (model, `[initial]`, perturbation, options) as
+    /// written. A gait override cannot drive a `[lateral]` plane, whose weight
+    /// shift is timed by the scenario's own gait.
+    pub fn build_with(&self, base_dir: Option<&Path>, overrides: Overrides) -> Result<Built, ScenarioError> {
         let scenario = || self.name.clone();
         let model = self.model(base_dir)?;
-        let GaitStart { reference, q0, qd0 } =
-            self.gait.build(&model).map_err(|source| ScenarioError::Gait { scenario: scenario(), source })?;
-        let ctx =
-            DesignContext { model: &model, dt_s: self.sim.dt_control_s, reference_period_s: reference.period_s() };
-        let Designed { controller, repetitive, warnings } =
-            self.controller.build(&ctx).map_err(|source| ScenarioError::Design { scenario: scenario(), source })?;
+        if overrides.gait.is_some() && self.lateral.is_some() {
+            return Err(ScenarioError::NotAsBuilt {
+                scenario: scenario(),
+                user: "a reference given by the caller",
+                needs: "a scenario without a [lateral] plane",
+            });
+        }
+        let GaitStart { reference, q0, qd0 } = match overrides.gait {
+            Some(g) => g,
+            None => self.gait.build(&model).map_err(|source| ScenarioError::Gait { scenario: scenario(), source })?,
+        };
+        let Designed { controller, repetitive, warnings } = match overrides.controller {
+            Some(controller) => Designed { controller, repetitive: None, warnings: Vec::new() },
+            None => {
+                let dt_s = self.sim.dt_control_s;
+                let ctx = DesignContext { model: &model, dt_s, reference_period_s: reference.period_s() };
+                self.controller.build(&ctx).map_err(|source| ScenarioError::Design { scenario: scenario(), source })?
+            }
+        };
         let q0 = self.initial.q0.map_or(q0, Vector6::from);
         let qd0 = self.initial.qd0.map_or(qd0, Vector6::from);
         let p = &self.perturbation;
