@@ -167,8 +167,10 @@ pub fn gait_csv(data: &[u8]) {
     let Some(text) = text(data) else { return };
     let Ok(record) = GaitRecord::from_csv_str(text) else { return };
     assert!(record.len() >= 5 && record.frame_interval_s > 0.0 && record.frame_interval_s.is_finite());
-    let whole = HumanGaitOptions { stride_first_row: 0, stride_last_row: record.len() - 1, ..Default::default() };
-    for options in [HumanGaitOptions::default(), whole] {
+    let whole =
+        HumanGaitOptions { stride_first_row: Some(0), stride_last_row: Some(record.len() - 1), ..Default::default() };
+    let winters = HumanGaitOptions { stride_first_row: Some(27), stride_last_row: Some(96), ..Default::default() };
+    for options in [HumanGaitOptions::default(), winters, whole] {
         if let Ok(g) = HumanGait::from_record(&record, options) {
             let period = g.period_s();
             assert!(period.is_finite() && period > 0.0, "period_s = {period}");

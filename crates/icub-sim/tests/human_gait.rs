@@ -78,11 +78,15 @@ fn parse_errors_name_the_line_row_and_column() {
     assert!(
         (r.knee_rad[2] - 12.0f64.to_radians()).abs() < 1e-15 && (r.ankle_rad[0] + 2.0f64.to_radians()).abs() < 1e-15
     );
-    // Stride rows outside the data.
+    // A file of one's own must say where its stride is; Winter's rows are not assumed.
     let e = HumanGait::from_csv_str(good, HumanGaitOptions::default()).unwrap_err();
+    assert_eq!(e, HumanGaitError::NoStrideRows, "{e}");
+    // Stride rows outside the data.
+    let winters = HumanGaitOptions { stride_first_row: Some(27), stride_last_row: Some(96), ..Default::default() };
+    let e = HumanGait::from_csv_str(good, winters).unwrap_err();
     assert!(matches!(e, HumanGaitError::StrideRows { first: 27, last: 96, rows: 5 }), "{e}");
-    let opts = HumanGaitOptions { stride_first_row: 0, stride_last_row: 4, ..raw_options() };
-    assert!(HumanGait::from_csv_str(good, opts).is_ok());
+    let opts = HumanGaitOptions { stride_first_row: Some(0), stride_last_row: Some(4), ..raw_options() };
+    assert!(HumanGait::from_csv_str(good, opts.clone()).is_ok());
     // A record built by hand is checked too.
     let mut rec = GaitRecord::from_csv_str(good).unwrap();
     rec.knee_rad.pop();
@@ -124,7 +128,7 @@ fn invalid_options_are_named() {
     .unwrap();
     assert_eq!(o.ankle, AnkleMapping::FootFlat);
     assert_eq!(o.boundary, BoundarySmoothing::AnkleEnd { window_s: 0.12 });
-    assert_eq!(o.stride_last_row, 96);
+    assert_eq!(o.stride_last_row, None, "the stride rows come from the data");
     let back: HumanGaitOptions = toml::from_str(&toml::to_string(&o).unwrap()).unwrap();
     assert_eq!(back, o);
     assert!(toml::from_str::<HumanGaitOptions>("cutoff = 3.0").is_err(), "unknown keys are refused");
@@ -263,7 +267,7 @@ fn both_feet_near_the_ground_at_heel_strike() {
 #[test]
 fn reference_is_periodic_and_its_derivatives_are_exact() {
     for o in [HumanGaitOptions::default(), raw_options()] {
-        let g = HumanGait::winter(o).unwrap();
+        let g = HumanGait::winter(o.clone()).unwrap();
         let t = g.period_s();
         let d = 1e-6;
         let mut worst = [0.0f64; 2];
@@ -302,12 +306,12 @@ fn filter_passes_slow_sines_and_attenuates_fast_ones() {
         .collect();
     let text = csv(&rows);
     let base = HumanGaitOptions {
-        stride_first_row: 0,
-        stride_last_row: 200,
+        stride_first_row: Some(0),
+        stride_last_row: Some(200),
         boundary: BoundarySmoothing::Off,
         ..HumanGaitOptions::default()
     };
-    let g = HumanGait::from_csv_str(&text, base).unwrap();
+    let g = HumanGait::from_csv_str(&text, base.clone()).unwrap();
     assert_eq!(g.period_samples(), 1000);
     let s = g.spectrum();
     let (a1, a20) = (s.amplitudes_rad[2][1], s.amplitudes_rad[2][20]);
@@ -331,7 +335,7 @@ fn spectrum_of_a_known_signal() {
             (t, 0.1 + 0.2 * w.sin() + 0.05 * (3.0 * w).cos(), 0.4 * (2.0 * w).sin(), 0.0)
         })
         .collect();
-    let o = HumanGaitOptions { stride_first_row: 0, stride_last_row: 120, ..raw_options() };
+    let o = HumanGaitOptions { stride_first_row: Some(0), stride_last_row: Some(120), ..raw_options() };
     let g = HumanGait::from_csv_str(&csv(&rows), o).unwrap();
     let s = g.spectrum();
     assert_eq!(s.n_samples, 1200);

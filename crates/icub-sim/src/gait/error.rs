@@ -56,7 +56,13 @@ pub enum HumanGaitError {
     #[error("gait CSV line {line}: column `{column}` is given twice")]
     DuplicateColumn { line: usize, column: String },
     #[error("gait CSV line {line}: the header has no `{column}` column")]
-    MissingColumn { line: usize, column: &'static str },
+    MissingColumn { line: usize, column: String },
+    #[error("gait CSV line {line}: column `{column}` has no unit: name it with a unit suffix or state `{key}`")]
+    NoUnit { line: usize, column: String, key: &'static str },
+    #[error("gait CSV line {line}: column `{column}`'s suffix contradicts angle_unit = {stated}")]
+    ConflictingUnit { line: usize, column: String, stated: &'static str },
+    #[error("gait CSV line {line}: directive: {message}")]
+    Directive { line: usize, message: String },
     #[error("gait CSV line {line} (data row {row}): {got} fields, but the header names {expected}")]
     FieldCount { line: usize, row: usize, expected: usize, got: usize },
     #[error("gait CSV line {line} (data row {row}), column `{column}`: `{text}` is not a number")]
@@ -68,17 +74,29 @@ pub enum HumanGaitError {
     )]
     AngleOutOfRange { line: usize, row: usize, column: String, value_rad: f64 },
     #[error(
-        "gait CSV line {line} (data row {row}), column `time_s`: {time_s} s does not come after the previous row's {previous_s} s"
+        "gait CSV line {line} (data row {row}), column `{column}`: {time_s} s does not come after the previous row's {previous_s} s"
     )]
-    TimeNotIncreasing { line: usize, row: usize, time_s: f64, previous_s: f64 },
+    TimeNotIncreasing { line: usize, row: usize, column: String, time_s: f64, previous_s: f64 },
     #[error(
-        "gait CSV line {line} (data row {row}), column `time_s`: {time_s} s is off the uniform grid (expected {expected_s} s, frame interval {dt_s} s)"
+        "gait CSV line {line} (data row {row}), column `{column}`: {time_s} s is off the uniform grid (expected {expected_s} s, frame interval {dt_s} s)"
     )]
-    NonUniformTime { line: usize, row: usize, time_s: f64, expected_s: f64, dt_s: f64 },
+    NonUniformTime { line: usize, row: usize, column: String, time_s: f64, expected_s: f64, dt_s: f64 },
     #[error("gait CSV has {rows} data rows; at least {needed} are needed")]
     TooFewRows { rows: usize, needed: usize },
-    #[error("stride rows {first}..={last} do not fit the data ({rows} rows; need first + 4 <= last < rows)")]
+    #[error(
+        "stride_first_row = {first}, stride_last_row = {last} do not fit the data ({rows} data rows, 0..={}; need first + 4 <= last < rows)", .rows.saturating_sub(1)
+    )]
     StrideRows { first: usize, last: usize, rows: usize },
+    #[error(
+        "the stride's rows are not given: set stride_first_row and stride_last_row in [gait], or state them in the file (`#! stride_first_row = N`)"
+    )]
+    NoStrideRows,
+    #[error("human gait: `columns` is given but `data` is not (the columns describe a data file of one's own)")]
+    ColumnsWithoutData,
+    #[error("gait data `{path}`: {source}")]
+    File { path: String, source: Box<HumanGaitError> },
+    #[error("gait data `{path}`: cannot read it: {message}")]
+    Io { path: String, message: String },
     #[error("gait record: {column} has {len} samples, time_s has {rows}")]
     ColumnLength { column: &'static str, len: usize, rows: usize },
     #[error(

@@ -1,7 +1,9 @@
 //! The human walking gait of report section 8.5: one stride of Winter's
 //! sagittal hip, knee and ankle angles (Winter 2009, Table A.4, right leg),
 //! mapped to the model's six joints, resampled to the control rate,
-//! zero-phase low-pass filtered and repeated.
+//! zero-phase low-pass filtered and repeated. Any other record of one leg's
+//! three sagittal angles goes through the same steps ([`super::record`],
+//! docs/gait-data.md: `data = "file.csv"` in the scenario's `[gait]`).
 //!
 //! # Mapping (docs/conventions.md, "The sagittal model")
 //!
@@ -122,163 +124,13 @@
 use icub_dynamics::{Model, nalgebra::Vector6};
 
 pub use super::error::HumanGaitError;
+use super::record::MIN_ROWS;
+pub use super::record::{
+    AngleUnit, AnkleSign, FlexionSign, GaitColumns, GaitRecord, TimeUnit, WINTER_CSV, WINTER_STRIDE_FIRST_ROW,
+    WINTER_STRIDE_LAST_ROW,
+};
 use super::signal::{Butterworth, CubicSpline, PeriodicSpline, Spectrum, energy_bandwidth_hz};
 use super::{GaitError, GaitStart, RefSample, Reference};
-
-/// Winter's Table A.4 as shipped in `data/human_gait.csv` (header comments included).
-pub const WINTER_CSV: &str = include_str!("../../../../data/human_gait.csv");
-
-/// Winter's first right heel strike (data row, 0-based).
-pub const WINTER_STRIDE_FIRST_ROW: usize = 27;
-/// Winter's next right heel strike: the stride is rows 27..=96 (69 intervals).
-pub const WINTER_STRIDE_LAST_ROW: usize = 96;
-
-/// A sagittal gait record: Winter's three relative angles of one leg on a
-/// uniform time grid (rad; Winter's signs: hip and knee flexion positive,
-/// ankle dorsiflexion positive).
-#[derive(Clone, Debug, PartialEq)]
-pub struct GaitRecord {
-    /// Sample times (s), uniform.
-    pub time_s: Vec<f64>,
-    /// Frame interval (s): `(t_last − t_first) / (rows − 1)`.
-    pub frame_interval_s: f64,
-    pub hip_rad: Vec<f64>,
-    pub knee_rad: Vec<f64>,
-    pub ankle_rad: Vec<f64>,
-}
-
-/// Fewest rows a record may have (a not-a-knot spline needs 4; a stride 4 intervals).
-const MIN_ROWS: usize = 5;
-
-/// The header of a gait CSV: the column names, the time column, and (column,
-/// scale to rad) of the hip, knee and ankle.
-struct CsvHeader<'a> {
-    names: Vec<&'a str>,
-    time_col: usize,
-    angle_cols: [(usize, f64); 3],
-}
-
-impl<'a> CsvHeader<'a> {
-    fn parse(header_line: usize, header: &'a str) -> Result<Self, HumanGaitError> {
-        let names: Vec<&str> = header.split(',').map(str::trim).collect();
-        for (i, n) in names.iter().enumerate() {
-            if names[..i].contains(n) {
-                return Err(HumanGaitError::DuplicateColumn { line: header_line, column: n.to_string() });
-            }
-        }
-        let find = |n: &str| names.iter().position(|c| *c == n);
-        let time_col = find("time_s").ok_or(HumanGaitError::MissingColumn { line: header_line, column: "time_s" })?;
-        let mut angle_cols = [(0usize, 1.0f64); 3];
-        for (slot, (rad, deg)) in
-            angle_cols.iter_mut().zip([("hip_rad", "hip_deg"), ("knee_rad", "knee_deg"), ("ankle_rad", "ankle_deg")])
-        {
-            *slot = match (find(rad), find(deg)) {
-                (Some(i), None) => (i, 1.0),
-                (None, Some(i)) => (i, std::f64::consts::PI / 180.0),
-                (Some(_), Some(_)) => {
-                    return Err(HumanGaitError::DuplicateColumn {
-                        line: header_line,
-                        column: format!("{rad} and {deg}"),
-                    });
-                }
-                (None, None) => return Err(HumanGaitError::MissingColumn { line: header_line, column: rad }),
-            };
-        }
-        Ok(CsvHeader { names, time_col, angle_cols })
-    }
-}
-
-impl GaitRecord {
-    /// Winter's record, embedded from `data/human_gait.csv`.
-    pub fn winter() -> GaitRecord {
-        GaitRecord::from_csv_str(WINTER_CSV).expect("the embedded Winter CSV is valid")
-    }
-
-    /// Number of rows.
-    pub fn len(&self) -> usize {
-        self.time_s.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.time_s.is_empty()
-    }
-
-    /// Parses a gait CSV: lines starting with `#` and blank lines are skipped;
-    /// the first other line is the header. It must name `time_s` and, for
-    /// each of `hip`, `knee`, `ankle`, one of `<name>_rad` or `<name>_deg`
-    /// (Winter's signs); other columns are ignored. Times must increase on a
-    /// uniform grid (within 5 % of the frame interval, so times rounded to
-    /// 1 ms at 70 Hz pass); angles must lie in [-π, π] rad. Errors name the
-    /// line (1-based), the data row (0-based, as the stride rows count) and
-    /// the column.
-    pub fn from_csv_str(text: &str) -> Result<GaitRecord, HumanGaitError> {
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .map(|(i, l)| (i + 1, l.trim()))
-            .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-        let (header_line, header) = lines.next().ok_or(HumanGaitError::MissingHeader)?;
-        let CsvHeader { names, time_col, angle_cols } = CsvHeader::parse(header_line, header)?;
-        let mut rec =
-            GaitRecord { time_s: vec![], frame_interval_s: 0.0, hip_rad: vec![], knee_rad: vec![], ankle_rad: vec![] };
-        let mut lines_of_rows = Vec::new();
-        for (row, (line, text)) in lines.enumerate() {
-            let fields: Vec<&str> = text.split(',').map(str::trim).collect();
-            if fields.len() != names.len() {
-                return Err(HumanGaitError::FieldCount { line, row, expected: names.len(), got: fields.len() });
-            }
-            let number = |col: usize| -> Result<f64, HumanGaitError> {
-                let column = names[col].to_string();
-                let value: f64 = fields[col].parse().map_err(|_| HumanGaitError::BadNumber {
-                    line,
-                    row,
-                    column: column.clone(),
-                    text: fields[col].into(),
-                })?;
-                if !value.is_finite() {
-                    return Err(HumanGaitError::NonFinite { line, row, column, value });
-                }
-                Ok(value)
-            };
-            let t = number(time_col)?;
-            let mut angles = [0.0; 3];
-            for (a, &(col, scale)) in angles.iter_mut().zip(&angle_cols) {
-                *a = number(col)? * scale;
-                if a.abs() > std::f64::consts::PI {
-                    return Err(HumanGaitError::AngleOutOfRange {
-                        line,
-                        row,
-                        column: names[col].into(),
-                        value_rad: *a,
-                    });
-                }
-            }
-            if let Some(&previous_s) = rec.time_s.last()
-                && t <= previous_s
-            {
-                return Err(HumanGaitError::TimeNotIncreasing { line, row, time_s: t, previous_s });
-            }
-            rec.time_s.push(t);
-            rec.hip_rad.push(angles[0]);
-            rec.knee_rad.push(angles[1]);
-            rec.ankle_rad.push(angles[2]);
-            lines_of_rows.push(line);
-        }
-        let n = rec.len();
-        if n < MIN_ROWS {
-            return Err(HumanGaitError::TooFewRows { rows: n, needed: MIN_ROWS });
-        }
-        let dt = (rec.time_s[n - 1] - rec.time_s[0]) / (n - 1) as f64;
-        for (row, (&t, &line)) in rec.time_s.iter().zip(&lines_of_rows).enumerate() {
-            let expected_s = rec.time_s[0] + row as f64 * dt;
-            if (t - expected_s).abs() > 0.05 * dt {
-                return Err(HumanGaitError::NonUniformTime { line, row, time_s: t, expected_s, dt_s: dt });
-            }
-        }
-        rec.frame_interval_s = dt;
-        Ok(rec)
-    }
-}
 
 /// How the model's stance-ankle angle `θ1` is obtained (see the module docs).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
@@ -354,14 +206,21 @@ impl Default for BoundarySmoothing {
 /// Options of [`HumanGait`] (SI units). `HumanGaitOptions::default()` is
 /// Winter's stride, upright trunk, 1 kHz, 6 Hz order-2 zero-phase Butterworth,
 /// periodic boundary smoothing over 0.1 s.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct HumanGaitOptions {
+    /// A gait CSV of one's own (docs/gait-data.md), relative to the scenario
+    /// file; `None` (default): Winter's record, embedded.
+    pub data: Option<String>,
+    /// How the data file names, scales and signs its columns (overrides the
+    /// file's `#!` directives).
+    pub columns: GaitColumns,
     /// Data row (0-based; comment and header lines not counted) of the heel
-    /// strike that starts the stride. Default 27 (Winter's frame 28).
-    pub stride_first_row: usize,
-    /// Data row of the next heel strike of the same foot. Default 96 (frame 97).
-    pub stride_last_row: usize,
+    /// strike that starts the stride; `None`: the file's `#! stride_first_row`
+    /// (Winter's: 27, frame 28).
+    pub stride_first_row: Option<usize>,
+    /// Data row of the next heel strike of the same foot (Winter's: 96, frame 97).
+    pub stride_last_row: Option<usize>,
     pub ankle: AnkleMapping,
     /// Rate of the resampled reference (Hz). Default 1000 (the control rate, report 7.2).
     pub sample_rate_hz: f64,
@@ -376,19 +235,51 @@ pub struct HumanGaitOptions {
 }
 
 impl HumanGaitOptions {
-    /// Winter's stride with these options, starting at its first sample's state.
-    pub fn build(&self) -> Result<GaitStart, GaitError> {
-        let g = HumanGait::winter(*self)?;
+    /// The record these options name: Winter's, or `data` read from
+    /// `base_dir` (the scenario file's folder; the working directory if `None`).
+    pub fn record(&self, base_dir: Option<&std::path::Path>) -> Result<GaitRecord, HumanGaitError> {
+        let Some(file) = &self.data else {
+            if self.columns != GaitColumns::default() {
+                return Err(HumanGaitError::ColumnsWithoutData);
+            }
+            return Ok(GaitRecord::winter());
+        };
+        let path = base_dir.map_or_else(|| std::path::PathBuf::from(file), |d| d.join(file));
+        let shown = path.display().to_string();
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| HumanGaitError::Io { path: shown.clone(), message: e.to_string() })?;
+        GaitRecord::from_csv(&text, &self.columns)
+            .map_err(|source| HumanGaitError::File { path: shown, source: Box::new(source) })
+    }
+
+    /// The stride these options make of the record, starting at its first sample's state.
+    pub fn build(&self, base_dir: Option<&std::path::Path>) -> Result<GaitStart, GaitError> {
+        let record = self.record(base_dir)?;
+        let g = HumanGait::from_record(&record, self.clone()).map_err(|source| match &self.data {
+            Some(file) => HumanGaitError::File { path: file.clone(), source: Box::new(source) },
+            None => source,
+        })?;
         let (q0, qd0) = g.initial_state();
         Ok(GaitStart { reference: Box::new(g), q0, qd0 })
+    }
+
+    /// The stride's first and last rows: the options', else the record's own.
+    pub fn stride_rows(&self, record: &GaitRecord) -> Result<(usize, usize), HumanGaitError> {
+        let (first, last) = record.stride_rows.unzip();
+        match (self.stride_first_row.or(first), self.stride_last_row.or(last)) {
+            (Some(a), Some(b)) => Ok((a, b)),
+            _ => Err(HumanGaitError::NoStrideRows),
+        }
     }
 }
 
 impl Default for HumanGaitOptions {
     fn default() -> Self {
         HumanGaitOptions {
-            stride_first_row: WINTER_STRIDE_FIRST_ROW,
-            stride_last_row: WINTER_STRIDE_LAST_ROW,
+            data: None,
+            columns: GaitColumns::default(),
+            stride_first_row: None,
+            stride_last_row: None,
             ankle: AnkleMapping::default(),
             sample_rate_hz: 1000.0,
             period_s: None,
@@ -519,17 +410,19 @@ struct Plan {
     period_s: f64,
     kappa: f64,
     filter: Option<Butterworth>,
+    /// The stride's first and last data rows.
+    stride: (usize, usize),
 }
 
 impl Plan {
     fn new(record: &GaitRecord, o: &HumanGaitOptions) -> Result<Plan, HumanGaitError> {
         let bad = |field, value, expected| Err(HumanGaitError::InvalidOption { field, value, expected });
         let (dt, fs) = (record.frame_interval_s, o.sample_rate_hz);
-        check_record(record, o)?;
+        let stride = check_record(record, o)?;
         if !(fs.is_finite() && fs > 0.0 && fs <= 1e6) {
             return bad("sample_rate_hz", fs, "0 < rate <= 1e6 Hz");
         }
-        let t_data = (o.stride_last_row - o.stride_first_row) as f64 * dt;
+        let t_data = (stride.1 - stride.0) as f64 * dt;
         let t_target = o.period_s.unwrap_or(t_data);
         if !(t_target.is_finite() && t_target > 0.0) {
             return bad("period_s", t_target, "finite and > 0");
@@ -569,14 +462,13 @@ impl Plan {
         if let Some((w, false, expected)) = window_ok {
             return bad("boundary.window_s", w, expected);
         }
-        Ok(Plan { n, period_s, kappa, filter })
+        Ok(Plan { n, period_s, kappa, filter, stride })
     }
 }
 
 /// The record's own shape: enough rows, equal columns, a time base, the stride inside it.
-fn check_record(record: &GaitRecord, o: &HumanGaitOptions) -> Result<(), HumanGaitError> {
+fn check_record(record: &GaitRecord, o: &HumanGaitOptions) -> Result<(usize, usize), HumanGaitError> {
     let rows = record.len();
-    let (first, last) = (o.stride_first_row, o.stride_last_row);
     if rows < MIN_ROWS {
         return Err(HumanGaitError::TooFewRows { rows, needed: MIN_ROWS });
     }
@@ -591,10 +483,11 @@ fn check_record(record: &GaitRecord, o: &HumanGaitOptions) -> Result<(), HumanGa
     if !(dt.is_finite() && dt > 0.0 && record.time_s[0].is_finite()) {
         return Err(HumanGaitError::BadTimeBase { frame_interval_s: dt, t0_s: record.time_s[0] });
     }
+    let (first, last) = o.stride_rows(record)?;
     if first + 4 > last || last >= rows {
         return Err(HumanGaitError::StrideRows { first, last, rows });
     }
-    Ok(())
+    Ok((first, last))
 }
 
 /// Step 1: splines of the four channels over the record's time, filtered there
@@ -692,7 +585,7 @@ impl HumanGait {
         let o = &options;
         let (a, kappa, period_s) = (o.amplitude_scale, plan.kappa, plan.period_s);
         // 2. The stride as a function of the reference time τ ∈ [0, T].
-        let t_first = record.time_s[0] + o.stride_first_row as f64 * record.frame_interval_s;
+        let t_first = record.time_s[0] + plan.stride.0 as f64 * record.frame_interval_s;
         let segment = |c: usize, tau: f64| {
             let v = splines[c].eval(t_first + kappa * tau);
             [a * v[0], a * kappa * v[1], a * kappa * kappa * v[2]]

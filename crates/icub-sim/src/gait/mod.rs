@@ -7,6 +7,7 @@
 //! | [`step`] | the IK step generator (the ground walks) |
 //! | [`static_gait`] | the report's static gait, Tables 1 and 2 |
 //! | [`human`] | Winter's human stride, filtered and scaled (report 8.5-8.6) |
+//! | [`record`] | gait data files: columns, units and signs of one's own CSV |
 //! | [`table`] | a reference from a table of times and joint angles (splined) |
 //! | [`weight_shift`] | the frontal plane's weight shift, synchronised with the static gait |
 //! | [`signal`] | filters, splines and spectra for gait data |
@@ -14,12 +15,15 @@
 
 pub mod error;
 pub mod human;
+pub mod record;
 pub mod reference;
 pub mod signal;
 pub mod static_gait;
 pub mod step;
 pub mod table;
 pub mod weight_shift;
+
+use std::path::Path;
 
 use icub_dynamics::Model;
 use serde::{Deserialize, Serialize};
@@ -48,13 +52,14 @@ pub enum GaitSpec {
 }
 
 impl GaitSpec {
-    /// The gait on `model` and the state it starts from.
-    pub fn build(&self, model: &Model) -> Result<GaitStart, GaitError> {
+    /// The gait on `model` and the state it starts from; a data file named
+    /// by the gait is read from `base_dir` (the scenario file's folder).
+    pub fn build(&self, model: &Model, base_dir: Option<&Path>) -> Result<GaitStart, GaitError> {
         match self {
             GaitSpec::Step(p) => p.build(model),
             GaitSpec::Static(p) => p.build(model),
             GaitSpec::Hold(p) => Ok(p.build()),
-            GaitSpec::Human(o) => o.build(),
+            GaitSpec::Human(o) => o.build(base_dir),
         }
     }
 }

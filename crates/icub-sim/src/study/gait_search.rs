@@ -72,7 +72,7 @@ pub fn scaled_scenario(amplitude: f64, period_s: f64, strides: usize) -> Result<
             o.amplitude_scale = amplitude;
             o.period_s = Some(period_s);
             o.boundary = BoundarySmoothing::Periodic { window_s: 0.1 };
-            *o
+            o.clone()
         }
         _ => return Err(not_as_built("a human gait")),
     };

@@ -266,7 +266,10 @@ impl Scenario {
         }
         let GaitStart { reference, q0, qd0 } = match overrides.gait {
             Some(g) => g,
-            None => self.gait.build(&model).map_err(|source| ScenarioError::Gait { scenario: scenario(), source })?,
+            None => self
+                .gait
+                .build(&model, base_dir)
+                .map_err(|source| ScenarioError::Gait { scenario: scenario(), source })?,
         };
         let Designed { controller, repetitive, warnings } = match overrides.controller {
             Some(controller) => Designed { controller, repetitive: None, warnings: Vec::new() },
