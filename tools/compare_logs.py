@@ -5,7 +5,8 @@ folders column by column): the check that a change of shape kept every result.
 
 For every topic it compares the messages in file order: their count, sequence
 numbers, log and publish times, and bodies, first as bytes and, where the bytes
-differ, as parsed JSON (the same keys with the same values, in any order). It
+differ, as parsed JSON (the same keys with the same values, in any order;
+keys the after file adds are listed, every earlier key must keep its value). It
 also compares the channels' metadata, and reports which keys of the file's
 metadata records changed (descriptive text, not judged). It prints
 one line per topic and exits 1 if any message differs in value. Schema records
@@ -58,15 +59,22 @@ def compare_mcap(before: Path, after: Path) -> bool:
             continue
         same_bytes = sum(x == y for x, y in zip(b, a))
         equal_values = 0
+        added: set[str] = set()
         for x, y in zip(b, a):
             if x == y:
                 equal_values += 1
-            elif x[:3] == y[:3] and json.loads(x[3]) == json.loads(y[3]):
+                continue
+            jx, jy = json.loads(x[3]), json.loads(y[3])
+            # A field added after: every earlier key keeps its value (reported, not judged).
+            if x[:3] == y[:3] and all(k in jy and jy[k] == v for k, v in jx.items()):
                 equal_values += 1
+                added |= set(jy) - set(jx)
         schema = "schema same" if sb.get(topic) == sa.get(topic) else "schema text changed"
         meta = "" if cb.get(topic) == ca.get(topic) else "; channel metadata DIFFERS"
         verdict = "bytes identical" if same_bytes == len(b) else (
             "equal field by field" if equal_values == len(b) else f"{len(b) - equal_values} messages DIFFER")
+        if added:
+            verdict += f", new keys {sorted(added)}"
         if equal_values != len(b) or meta:
             ok = False
         print(f"  {topic}: {len(b)} messages, {verdict} ({schema}){meta}")

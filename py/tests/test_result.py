@@ -10,7 +10,7 @@ import pytest
 
 import icub_walk as iw
 
-ARRAYS = ("t", "step", "t_step", "q", "qd", "q_ref", "qd_ref", "tau", "saturated", "com",
+ARRAYS = ("t", "step", "t_step", "q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau", "saturated", "com",
           "ground_reaction", "cop", "stance_ankle_x")
 
 

@@ -81,35 +81,64 @@ def test_a_plain_function_with_five_arguments_is_a_controller(model):
     np.testing.assert_allclose(mine.q, builtin.q, rtol=0, atol=1e-12)
 
 
-def test_walk_pds_logged_reference_as_per_step_tables_walks_the_same_steps(walk_pd):
-    """The log holds q_ref and qd_ref at every period, not the acceleration: it is
-    differenced (second order) for the quintic Hermite, so the run agrees closely,
-    not bit for bit."""
-    r0 = walk_pd
+def logged_reference_per_step(r0, differenced=False):
+    """One table per step on the step clock from a run's logged reference: the
+    samples' q_ref, qd_ref, qdd_ref, and at each touchdown the reference the
+    controller was given there (the impact's q_ref_after, ...). Differenced: the
+    acceleration from qd_ref (second order) instead, as from a log without it."""
     steps = np.asarray(r0.step)
     tables = []
     for k in range(steps.max() + 1):
         m = steps == k
-        t = r0.t_step[m]
-        qdd = np.gradient(r0.qd_ref[m], t, axis=0, edge_order=2)
-        tables.append({"t_s": t, "q": r0.q_ref[m], "qd": r0.qd_ref[m], "qdd": qdd})
-    r = iw.simulate(with_initial("walk_pd", r0), reference=tables)
+        t, q, qd = r0.t_step[m], r0.q_ref[m], r0.qd_ref[m]
+        if differenced:
+            tables.append({"t_s": t, "q": q, "qd": qd, "qdd": np.gradient(qd, t, axis=0, edge_order=2)})
+            continue
+        qdd = r0.qdd_ref[m]
+        if k > 0:
+            e = r0.impacts[k - 1]
+            t, q = np.r_[0.0, t], np.vstack([e["q_ref_after"], q])
+            qd, qdd = np.vstack([e["qd_ref_after"], qd]), np.vstack([e["qdd_ref_after"], qdd])
+        tables.append({"t_s": t, "q": q, "qd": qd, "qdd": qdd})
+    return tables
+
+
+def test_walk_pds_logged_reference_as_per_step_tables_walks_the_same_steps(walk_pd):
+    """The result (and the log) holds the reference's angles, rates and
+    accelerations at every period and at every touchdown: as quintic Hermite
+    tables they give the controller the same reference, and the walk repeats."""
+    r0 = walk_pd
+    r = iw.simulate(with_initial("walk_pd", r0), reference=logged_reference_per_step(r0))
     assert r.summary["outcome"] == "completed" and len(r.impacts) == 12 and r.n == r0.n
     dq = np.abs(r.q - r0.q).max()
     dt = max(abs(a["t"] - b["t"]) for a, b in zip(r.impacts, r0.impacts))
     print(f"walk_pd from its logged reference: largest angle difference {dq:.2e} rad, touchdowns within {dt:.2e} s")
-    assert dq < 2e-5 and dt < 1e-5
-    assert r.summary["distance_m"] == pytest.approx(r0.summary["distance_m"], abs=1e-5)
-    # Without the acceleration (cubic Hermite, acceleration O(h) off) it still walks them.
-    rough = [{k: v for k, v in t.items() if k != "qdd"} for t in tables]
+    assert dq < 1e-11 and dt < 1e-11
+    np.testing.assert_allclose(r.tau, r0.tau, rtol=0, atol=1e-9)
+    # Without the logged acceleration (differenced from the rates) it is close, not equal.
+    r = iw.simulate(with_initial("walk_pd", r0), reference=logged_reference_per_step(r0, differenced=True))
+    assert len(r.impacts) == 12
+    assert 1e-9 < np.abs(r.q - r0.q).max() < 2e-5
+    # And without any acceleration (cubic Hermite, acceleration O(h) off) it still walks them.
+    rough = [{k: v for k, v in t.items() if k != "qdd"} for t in logged_reference_per_step(r0)]
     r = iw.simulate(with_initial("walk_pd", r0), reference=rough)
     assert len(r.impacts) == 12 and np.abs(r.q - r0.q).max() < 2e-4
 
 
+def test_the_logged_reference_read_back_from_mcap_replays_the_walk(walk_pd, tmp_path):
+    log = tmp_path / "walk_pd.mcap"
+    r0 = iw.simulate("walk_pd", mcap=log)
+    back = iw.read_mcap(log)
+    np.testing.assert_array_equal(back.qdd_ref, r0.qdd_ref)
+    np.testing.assert_array_equal(back.impacts[3]["qdd_ref_after"], r0.impacts[3]["qdd_ref_after"])
+    r = iw.simulate(with_initial("walk_pd", r0), reference=logged_reference_per_step(back))
+    assert np.abs(r.q - r0.q).max() < 1e-11
+
+
 def test_a_pinned_runs_logged_reference_on_the_run_clock_reproduces_it():
     r0 = iw.simulate("human_pd")
-    qdd = np.gradient(r0.qd_ref, r0.t, axis=0, edge_order=2)
-    r = iw.simulate(with_initial("human_pd", r0), reference={"t_s": r0.t, "q": r0.q_ref, "qd": r0.qd_ref, "qdd": qdd})
+    table = {"t_s": r0.t, "q": r0.q_ref, "qd": r0.qd_ref, "qdd": r0.qdd_ref}
+    r = iw.simulate(with_initial("human_pd", r0), reference=table)
     np.testing.assert_allclose(r.q_ref, r0.q_ref, rtol=0, atol=1e-14)
     np.testing.assert_allclose(r.q, r0.q, rtol=0, atol=1e-12)
 

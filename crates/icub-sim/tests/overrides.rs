@@ -29,39 +29,51 @@ fn a_controller_given_from_outside_is_the_one_run() {
     assert_eq!(own.summary, given.summary);
 }
 
-/// The recorded reference holds angles and rates at each period; the
-/// acceleration is differenced (second order, as numpy's gradient) for the
-/// quintic Hermite.
+/// `walk_pd`'s recorded reference (angles, rates and accelerations at each
+/// period, and at each touchdown from its event) as one table per step on the
+/// step clock: the quintic Hermite meets every recorded sample, so the walk is the same. With the accelerations
+/// differenced instead (second order, as numpy's gradient) it is close, not equal.
 #[test]
 fn walk_pds_recorded_reference_per_step_walks_its_steps_again() {
     let own = run("walk_pd", Overrides::default());
-    let mut tables = Vec::new();
-    for k in 0..=own.impacts.len() {
-        let rows: Vec<_> = own.samples.iter().filter(|s| s.step == k).collect();
-        let t: Vec<f64> = rows.iter().map(|s| s.plane.t_step_s).collect();
-        let qd: Vec<Vector6<f64>> = rows.iter().map(|s| s.qd_ref).collect();
-        let qdd = gradient(&t, &qd);
-        tables.push(Table {
-            t_s: t,
-            q: rows.iter().map(|s| s.q_ref).collect(),
-            qd: Some(qd),
-            qdd: Some(qdd),
-            periodic: false,
-        });
+    for differenced in [false, true] {
+        let mut tables = Vec::new();
+        for k in 0..=own.impacts.len() {
+            let rows: Vec<_> = own.samples.iter().filter(|s| s.step == k).collect();
+            let mut t: Vec<f64> = rows.iter().map(|s| s.plane.t_step_s).collect();
+            let mut q: Vec<Vector6<f64>> = rows.iter().map(|s| s.q_ref).collect();
+            let mut qd: Vec<Vector6<f64>> = rows.iter().map(|s| s.qd_ref).collect();
+            let mut qdd = if differenced { gradient(&t, &qd) } else { rows.iter().map(|s| s.qdd_ref).collect() };
+            // The reference at the step's start, given to the controller at the touchdown.
+            if let Some(e) = k.checked_sub(1).map(|i| &own.impacts[i])
+                && !differenced
+            {
+                t.insert(0, 0.0);
+                q.insert(0, e.q_ref_after_rad);
+                qd.insert(0, e.qd_ref_after_rad_s);
+                qdd.insert(0, e.qdd_ref_after_rad_s2);
+            }
+            tables.push(Table { t_s: t, q, qd: Some(qd), qdd: Some(qdd), periodic: false });
+        }
+        let reference = TableReference::per_step(tables).unwrap();
+        let (q0, qd0) = (own.samples[0].q, own.samples[0].qd);
+        let gait = GaitStart { reference: Box::new(reference), q0, qd0 };
+        let mut sc = Scenario::builtin("walk_pd").unwrap();
+        (sc.initial.q0, sc.initial.qd0) = (Some(q0.into()), Some(qd0.into()));
+        let mut rec = MemoryRecorder::default();
+        Scenario::run_built(sc.build_with(None, Overrides { controller: None, gait: Some(gait) }).unwrap(), &mut rec)
+            .unwrap();
+        assert_eq!(rec.summary.as_ref().unwrap().outcome, Outcome::Completed);
+        assert_eq!((rec.samples.len(), rec.impacts.len()), (own.samples.len(), 12));
+        let dq = rec.samples.iter().zip(&own.samples).map(|(a, b)| (a.q - b.q).amax()).fold(0.0, f64::max);
+        let dt = rec.impacts.iter().zip(&own.impacts).map(|(a, b)| (a.t_s - b.t_s).abs()).fold(0.0, f64::max);
+        println!("recorded reference, differenced accelerations {differenced}: angles {dq:e} rad, touchdowns {dt:e} s");
+        if differenced {
+            assert!(dq < 2e-5 && dt < 1e-5, "angles {dq:e} rad, touchdowns {dt:e} s");
+        } else {
+            assert!(dq < 1e-11 && dt < 1e-11, "angles {dq:e} rad, touchdowns {dt:e} s");
+        }
     }
-    let reference = TableReference::per_step(tables).unwrap();
-    let (q0, qd0) = (own.samples[0].q, own.samples[0].qd);
-    let gait = GaitStart { reference: Box::new(reference), q0, qd0 };
-    let mut sc = Scenario::builtin("walk_pd").unwrap();
-    (sc.initial.q0, sc.initial.qd0) = (Some(q0.into()), Some(qd0.into()));
-    let mut rec = MemoryRecorder::default();
-    Scenario::run_built(sc.build_with(None, Overrides { controller: None, gait: Some(gait) }).unwrap(), &mut rec)
-        .unwrap();
-    assert_eq!(rec.summary.as_ref().unwrap().outcome, Outcome::Completed);
-    assert_eq!((rec.samples.len(), rec.impacts.len()), (own.samples.len(), 12));
-    let dq = rec.samples.iter().zip(&own.samples).map(|(a, b)| (a.q - b.q).amax()).fold(0.0, f64::max);
-    let dt = rec.impacts.iter().zip(&own.impacts).map(|(a, b)| (a.t_s - b.t_s).abs()).fold(0.0, f64::max);
-    assert!(dq < 2e-5 && dt < 1e-5, "angles {dq:e} rad, touchdowns {dt:e} s");
 }
 
 /// Second-order finite differences on any grid, one-sided at the ends (numpy.gradient, edge_order=2).

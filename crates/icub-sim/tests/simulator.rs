@@ -75,6 +75,7 @@ fn hand_loop(b: Built) -> (Vec<Sample>, Vec<LateralSample>, Vec<ImpactEvent>) {
             qd: y.qd,
             q_ref: r.q,
             qd_ref: r.qd,
+            qdd_ref: r.qdd,
             tau,
             saturated,
             plane: Contact {
@@ -107,6 +108,7 @@ fn hand_loop(b: Built) -> (Vec<Sample>, Vec<LateralSample>, Vec<ImpactEvent>) {
                     let r = reference.sample(0.0).unwrap();
                     tau = sim.saturate(&controller.update(e.t_s, &after, &r)).0;
                     e.tau_after_nm = tau;
+                    (e.q_ref_after_rad, e.qd_ref_after_rad_s, e.qdd_ref_after_rad_s2) = (r.q, r.qd, r.qdd);
                     impacts.push(e);
                     if options.max_steps > 0 && sim.steps() >= options.max_steps {
                         break 'run;

@@ -61,7 +61,8 @@ class SimResult:
         step: (n,) int, index of the current step (0-based; +1 at each touchdown).
         t_step: (n,) time since the current step began, s.
         q, qd: (n, 6) joint angles (rad) and rates (rad/s).
-        q_ref, qd_ref: (n, 6) the reference the controller tracks, rad and rad/s.
+        q_ref, qd_ref, qdd_ref: (n, 6) the reference the controller tracks, rad,
+            rad/s and rad/s^2 (with the acceleration a logged reference replays exactly).
         tau: (n, 6) joint torques applied to the plant (after clipping), N m.
         saturated: (n, 6) bool, the command exceeded the joint's torque limit.
         com: (n, 2) whole-robot centre of mass ``[x, z]`` in the world frame
@@ -91,7 +92,7 @@ class SimResult:
         warnings: things the run reported (e.g. a learning gain outside its bound).
         lateral: for a two-plane run (a scenario with a ``[lateral]`` table, e.g.
             ``static_walk_both_planes``), a dict of the lateral plane, one row per
-            sample: ``phi``, ``phid``, ``phi_ref``, ``phid_ref``, ``tau`` (n, 4) in the
+            sample: ``phi``, ``phid``, ``phi_ref``, ``phid_ref``, ``phidd_ref``, ``tau`` (n, 4) in the
             order of :data:`icub_walk.LATERAL_JOINT_NAMES`, ``saturated`` (n, 4),
             ``com`` (n, 3) world ``[x, y, z]`` m, ``double_support`` (n,) bool,
             ``feet`` (n, 2, 2) world ``(x, y)`` of both ankles (foot 0: the first stance foot),
@@ -114,6 +115,7 @@ class SimResult:
     qd: NDArray[np.float64]
     q_ref: NDArray[np.float64]
     qd_ref: NDArray[np.float64]
+    qdd_ref: NDArray[np.float64]
     tau: NDArray[np.float64]
     saturated: NDArray[np.bool_]
     com: NDArray[np.float64]
@@ -272,6 +274,7 @@ def simulate(
     raised = raw.pop("controller_error", None)
     result = SimResult.from_native(raw)
     if raised is not None:
-        err = ControllerError(result.summary["outcome_text"], result=result)
+        summary = result.summary or {}
+        err = ControllerError(str(summary.get("outcome_text", "the controller raised")), result=result)
         raise err from raised
     return result

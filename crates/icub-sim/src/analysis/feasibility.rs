@@ -113,6 +113,7 @@ mod tests {
             qd: Vector6::zeros(),
             q_ref: q,
             qd_ref: Vector6::zeros(),
+            qdd_ref: Vector6::zeros(),
             tau,
             saturated: [false; 6],
             plane: Contact {

@@ -182,6 +182,7 @@ mod tests {
             qd: Vector6::zeros(),
             q_ref,
             qd_ref: Vector6::zeros(),
+            qdd_ref: Vector6::zeros(),
             tau: Vector6::from_element(tau),
             saturated: [false; 6],
             plane: Contact {

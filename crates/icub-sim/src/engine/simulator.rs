@@ -346,6 +346,9 @@ impl Simulator {
             kinetic_after_j: info.kinetic_after_j,
             validity,
             tau_after_nm: Vector6::repeat(f64::NAN),
+            q_ref_after_rad: Vector6::repeat(f64::NAN),
+            qd_ref_after_rad_s: Vector6::repeat(f64::NAN),
+            qdd_ref_after_rad_s2: Vector6::repeat(f64::NAN),
         };
         if validity != ImpactValidity::Valid {
             self.x = minus;

@@ -27,9 +27,10 @@ pub struct Sample<const N: usize = 6, X = Contact> {
     /// Joint angles (rad) and rates (rad/s), (N × 1).
     pub q: SVector<f64, N>,
     pub qd: SVector<f64, N>,
-    /// The reference the controller tracks (rad, rad/s).
+    /// The reference the controller tracks (rad, rad/s, rad/s²).
     pub q_ref: SVector<f64, N>,
     pub qd_ref: SVector<f64, N>,
+    pub qdd_ref: SVector<f64, N>,
     /// Applied torque after saturation (N m) and whether each joint's command exceeded its limit.
     pub tau: SVector<f64, N>,
     pub saturated: [bool; N],
@@ -47,6 +48,7 @@ impl<const N: usize, X: Default> Default for Sample<N, X> {
             qd: SVector::zeros(),
             q_ref: SVector::zeros(),
             qd_ref: SVector::zeros(),
+            qdd_ref: SVector::zeros(),
             tau: SVector::zeros(),
             saturated: [false; N],
             plane: X::default(),
@@ -126,6 +128,13 @@ pub struct ImpactEvent {
     /// labelling, or the period's own torque when it is held through. NaN if the run
     /// ended at the touchdown.
     pub tau_after_nm: Vector6<f64>,
+    /// The reference the controller was given at the touchdown, the new step's
+    /// start (rad, rad/s, rad/s², new labelling): with the samples' reference,
+    /// what a log needs to replay its reference exactly. NaN where the
+    /// controller was not sampled again.
+    pub q_ref_after_rad: Vector6<f64>,
+    pub qd_ref_after_rad_s: Vector6<f64>,
+    pub qdd_ref_after_rad_s2: Vector6<f64>,
 }
 
 impl Default for ImpactEvent {
@@ -144,6 +153,9 @@ impl Default for ImpactEvent {
             kinetic_after_j: 0.0,
             validity: ImpactValidity::Valid,
             tau_after_nm: Vector6::zeros(),
+            q_ref_after_rad: Vector6::zeros(),
+            qd_ref_after_rad_s: Vector6::zeros(),
+            qdd_ref_after_rad_s2: Vector6::zeros(),
         }
     }
 }

@@ -21,16 +21,19 @@ pub struct PlaneNames {
     pub torque: Topic,
     /// The topics of the plane's own fields, in channel order after those three.
     pub plane_topics: &'static [Topic],
-    /// Python names and CSV stems of the angles, rates and their references (`q`, `qd`, `q_ref`, `qd_ref`).
+    /// Python names and CSV stems of the angles, rates and their references
+    /// (`q`, `qd`, `q_ref`, `qd_ref`, `qdd_ref`).
     pub angle: &'static str,
     pub rate: &'static str,
     pub angle_ref: &'static str,
     pub rate_ref: &'static str,
-    /// Their JSON keys (`q_rad`, `qd_rad_s`, `q_ref_rad`, `qd_ref_rad_s`).
+    pub accel_ref: &'static str,
+    /// Their JSON keys (`q_rad`, `qd_rad_s`, `q_ref_rad`, `qd_ref_rad_s`, `qdd_ref_rad_s2`).
     pub angle_key: &'static str,
     pub rate_key: &'static str,
     pub angle_ref_key: &'static str,
     pub rate_ref_key: &'static str,
+    pub accel_ref_key: &'static str,
     /// What `step` counts in this plane.
     pub step_doc: &'static str,
     /// The joint-state topic may carry the joints by name ([`NamedJoints`]).
@@ -77,7 +80,7 @@ pub fn sample_table<const N: usize, X: PlaneRecord<N>>() -> Table<Sample<N, X>> 
 }
 
 /// The joints' fields, the same in every plane: angles, rates, their reference, torque, saturation.
-fn joint_fields<const N: usize, X: PlaneRecord<N>>(n: &PlaneNames) -> [Field<Sample<N, X>>; 6] {
+fn joint_fields<const N: usize, X: PlaneRecord<N>>(n: &PlaneNames) -> [Field<Sample<N, X>>; 7] {
     let new = Field::<Sample<N, X>>::new;
     let (state, reference, torque) =
         (Topics::One(n.joint_state.name), Topics::One(n.reference.name), Topics::One(n.torque.name));
@@ -112,6 +115,15 @@ fn joint_fields<const N: usize, X: PlaneRecord<N>>(n: &PlaneNames) -> [Field<Sam
         )
         .vector(N, n.rate_ref, "_rad_s")
         .doc("rad/s", "reference joint rates"),
+        new(
+            n.accel_ref,
+            reference,
+            n.accel_ref_key,
+            |s, o| o.copy_from_slice(s.qdd_ref.as_slice()),
+            |s, v| s.qdd_ref.copy_from_slice(v),
+        )
+        .vector(N, n.accel_ref, "_rad_s2")
+        .doc("rad/s^2", "reference joint accelerations (what a log needs to replay its reference exactly)"),
         new("tau", torque, "tau_nm", |s, o| o.copy_from_slice(s.tau.as_slice()), |s, v| s.tau.copy_from_slice(v))
             .vector(N, "tau", "_nm")
             .doc("N m", "joint torque applied to the plant (after clipping)"),
@@ -218,10 +230,12 @@ impl PlaneRecord<6> for Contact {
         rate: "qd",
         angle_ref: "q_ref",
         rate_ref: "qd_ref",
+        accel_ref: "qdd_ref",
         angle_key: "q_rad",
         rate_key: "qd_rad_s",
         angle_ref_key: "q_ref_rad",
         rate_ref_key: "qd_ref_rad_s",
+        accel_ref_key: "qdd_ref_rad_s2",
         step_doc: "index of the current step (0-based; increments at each touchdown)",
         named_joints: true,
     };
@@ -310,10 +324,12 @@ impl PlaneRecord<4> for Support {
         rate: "phid",
         angle_ref: "phi_ref",
         rate_ref: "phid_ref",
+        accel_ref: "phidd_ref",
         angle_key: "phi_rad",
         rate_key: "phid_rad_s",
         angle_ref_key: "phi_ref_rad",
         rate_ref_key: "phid_ref_rad_s",
+        accel_ref_key: "phidd_ref_rad_s2",
         step_doc: "lateral relabellings so far (the lateral stance leg changes in mid double support)",
         named_joints: false,
     };
@@ -430,6 +446,7 @@ pub fn validity_at(index: usize) -> Option<ImpactValidity> {
 pub fn impact_table() -> Table<ImpactEvent> {
     let mut fields = impact_state_fields();
     fields.extend(impact_outcome_fields());
+    fields.extend(impact_after_fields());
     let events = Topic {
         name: TOPIC_EVENTS,
         title: "icub_walk.Impact",
@@ -535,16 +552,6 @@ fn impact_outcome_fields() -> Vec<Field<ImpactEvent>> {
         )
         .doc("J", "kinetic energy after the impact"),
         new(
-            "tau_after",
-            EVENTS,
-            "tau_after_nm",
-            |e, o| o.copy_from_slice(e.tau_after_nm.as_slice()),
-            |e, v| e.tau_after_nm.copy_from_slice(v),
-        )
-        .vector(6, "tau_after", "_nm")
-        .kind(Kind::Optional)
-        .doc("N m", "torque held for the rest of the period after the touchdown (null if the run ended there)"),
-        new(
             "kinetic_lost_j",
             EVENTS,
             "kinetic_lost_j",
@@ -553,5 +560,56 @@ fn impact_outcome_fields() -> Vec<Field<ImpactEvent>> {
         )
         .csv(Csv::Skip)
         .doc("J", "kinetic energy lost in the impact"),
+    ]
+}
+
+/// What the closed loop did at the touchdown: the torque held after it and the
+/// reference its controller was given there.
+fn impact_after_fields() -> Vec<Field<ImpactEvent>> {
+    let new = Field::<ImpactEvent>::new;
+    vec![
+        new(
+            "tau_after",
+            EVENTS,
+            "tau_after_nm",
+            |e: &ImpactEvent, o| o.copy_from_slice(e.tau_after_nm.as_slice()),
+            |e, v| e.tau_after_nm.copy_from_slice(v),
+        )
+        .vector(6, "tau_after", "_nm")
+        .kind(Kind::Optional)
+        .doc("N m", "torque held for the rest of the period after the touchdown (null if the run ended there)"),
+        new(
+            "q_ref_after",
+            EVENTS,
+            "q_ref_after_rad",
+            |e, o| o.copy_from_slice(e.q_ref_after_rad.as_slice()),
+            |e, v| e.q_ref_after_rad.copy_from_slice(v),
+        )
+        .vector(6, "q_ref_after", "_rad")
+        .kind(Kind::Optional)
+        .doc(
+            "rad",
+            "reference angles given to the controller at the touchdown (the new step's start; null if not sampled)",
+        ),
+        new(
+            "qd_ref_after",
+            EVENTS,
+            "qd_ref_after_rad_s",
+            |e, o| o.copy_from_slice(e.qd_ref_after_rad_s.as_slice()),
+            |e, v| e.qd_ref_after_rad_s.copy_from_slice(v),
+        )
+        .vector(6, "qd_ref_after", "_rad_s")
+        .kind(Kind::Optional)
+        .doc("rad/s", "reference rates given to the controller at the touchdown"),
+        new(
+            "qdd_ref_after",
+            EVENTS,
+            "qdd_ref_after_rad_s2",
+            |e, o| o.copy_from_slice(e.qdd_ref_after_rad_s2.as_slice()),
+            |e, v| e.qdd_ref_after_rad_s2.copy_from_slice(v),
+        )
+        .vector(6, "qdd_ref_after", "_rad_s2")
+        .kind(Kind::Optional)
+        .doc("rad/s^2", "reference accelerations given to the controller at the touchdown"),
     ]
 }

@@ -157,6 +157,7 @@ impl<'a> ClosedLoop<'a> {
             qd: y.qd,
             q_ref: r.q,
             qd_ref: r.qd,
+            qdd_ref: r.qdd,
             tau,
             saturated,
             plane: Contact {
@@ -180,15 +181,16 @@ impl<'a> ClosedLoop<'a> {
             // The controller and the gait in the new labelling first: the event records
             // the torque held after it.
             let next = if e.validity == ImpactValidity::Valid { Some(self.touchdown(&e)) } else { None };
-            if let Some(Ok(new_tau)) = next {
-                e.tau_after_nm = new_tau;
+            if let Some(Ok((new_tau, r))) = next {
+                (e.tau_after_nm, e.q_ref_after_rad, e.qd_ref_after_rad_s, e.qdd_ref_after_rad_s2) =
+                    (new_tau, r.q, r.qd, r.qdd);
             }
             recorder.impact(&e).map_err(recorded(e.t_s))?;
             self.impacts.push(e);
             match next {
                 None => return Ok(Some(Outcome::ImpactInvalid { validity: e.validity })),
                 Some(Err(outcome)) => return Ok(Some(outcome)),
-                Some(Ok(new_tau)) => tau = new_tau,
+                Some(Ok((new_tau, _))) => tau = new_tau,
             }
             if let Some(plane) = self.coupled.as_deref_mut() {
                 plane.touchdown(&e);
@@ -201,7 +203,7 @@ impl<'a> ClosedLoop<'a> {
     }
 
     /// The controller and the gait in the new labelling; the torque for the rest of the period.
-    fn touchdown(&mut self, e: &ImpactEvent) -> Result<Vector6<f64>, Outcome> {
+    fn touchdown(&mut self, e: &ImpactEvent) -> Result<(Vector6<f64>, RefSample), Outcome> {
         let before = Measurement { q: e.q_minus, qd: e.qd_minus };
         let after = Measurement { q: e.q_plus, qd: e.qd_plus };
         self.controller.on_impact(&before, &after);
@@ -211,7 +213,7 @@ impl<'a> ClosedLoop<'a> {
             .and_then(|_| self.reference.sample_at(e.t_s, 0.0))
             .map_err(|err| Outcome::ReferenceFailed { message: err.to_string() })?;
         let cmd = self.controller.update(e.t_s, &after, &r);
-        self.controller_failed().map_or(Ok(self.sim.saturate(&cmd).0), Err)
+        self.controller_failed().map_or(Ok((self.sim.saturate(&cmd).0, r)), Err)
     }
 
     /// The outcome of a controller that failed in its last call.

@@ -354,6 +354,7 @@ impl CoupledPlane for LateralPlane {
             qd: x.qd,
             q_ref: r.q,
             qd_ref: r.qd,
+            qdd_ref: r.qdd,
             tau,
             saturated,
             plane: support,
