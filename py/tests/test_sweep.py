@@ -1,14 +1,19 @@
 """Sweeps and Monte Carlo studies from Python (``iw.sweep``, ``iw.replay``): the same
-rows serially, on a rayon pool, on a process pool and on a Dask LocalCluster; replay of
-one sample; failures as rows; a dead worker's chunk retried; the CLI's CSV."""
+rows serially, on a rayon pool, on a process pool and on a Dask LocalCluster (its
+``Client`` as it is, and its ``get_executor()``); replay of one sample; failures as
+rows; a dead worker's chunk retried; the CLI's CSV; executors it cannot use refused;
+progress on stderr on every path."""
 
 import csv
 import functools
+import io
 import math
 import multiprocessing
 import os
+import re
 import subprocess
-from concurrent.futures import ProcessPoolExecutor
+import sys
+from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -85,6 +90,24 @@ def assert_same(a, b):
             np.testing.assert_array_equal(x, y, err_msg=k)  # NaNs in the same places are equal
         else:
             assert x.tolist() == y.tolist(), k
+
+
+def read_cli_csv(path, like):
+    """The CLI's CSV as a table with the column types of ``like`` (an ``iw.sweep``
+    table): floats parsed (empty = NaN; shortest round-trip, so exact), ints, strings."""
+    with Path(path).open(newline="") as f:
+        rows = list(csv.reader(f))
+    out = {}
+    for k, name in enumerate(rows[0]):
+        cells = [r[k] for r in rows[1:]]
+        kind = np.asarray(like[name]).dtype.kind
+        if kind == "f":
+            out[name] = np.array([float(c) if c else math.nan for c in cells])
+        elif kind in "iu":
+            out[name] = np.array([int(c) for c in cells], dtype=np.asarray(like[name]).dtype)
+        else:
+            out[name] = np.array(cells, dtype=object)
+    return out
 
 
 def spawn_pool(n=2):
@@ -179,20 +202,29 @@ def test_toml_file_builtin_and_cli_csv(tmp_path, serial, icub_sim):
     assert iw.sweep_spec(path)["random"] == iw.sweep_spec(SPEC)["random"]
     out = tmp_path / "mc.csv"
     subprocess.run([str(icub_sim), "sweep", str(path), "--out", str(out), "--threads", "2", "--quiet"], check=True)
-    with out.open(newline="") as f:
-        rows = list(csv.reader(f))
-    assert rows[0] == COLUMNS
-    assert len(rows) == N + 1
-    for k, name in enumerate(rows[0]):
-        cells = [r[k] for r in rows[1:]]
-        col = serial[name]
-        if col.dtype.kind == "f":
-            parsed = np.array([float(c) if c else math.nan for c in cells])
-            np.testing.assert_array_equal(parsed, col, err_msg=name)  # shortest round-trip floats: exact
-        elif col.dtype.kind in "iu":
-            assert [int(c) for c in cells] == col.tolist(), name
-        else:
-            assert cells == col.tolist(), name
+    cli = read_cli_csv(out, serial)
+    assert list(cli) == COLUMNS and len(cli["index"]) == N
+    assert_same(cli, serial)
+
+
+@pytest.fixture(scope="module")
+def cli_run(tmp_path_factory, icub_sim, serial):
+    """``icub-sim sweep`` on SPEC_TOML as a batch job runs it (stderr a pipe, not a
+    terminal; no --quiet): its rows (typed like ``serial``) and its stderr."""
+    d = tmp_path_factory.mktemp("cli")
+    (d / "mc.toml").write_text(SPEC_TOML)
+    proc = subprocess.run(
+        [str(icub_sim), "sweep", str(d / "mc.toml"), "--out", str(d / "mc.csv"), "--threads", "2"],
+        capture_output=True, text=True, timeout=300, check=True,
+    )
+    return read_cli_csv(d / "mc.csv", serial), proc.stderr
+
+
+def test_cli_without_a_terminal_prints_a_progress_line(cli_run, serial):
+    rows, err = cli_run
+    assert_same(rows, serial)
+    # A 10-sample sweep is shorter than the 5 s between two lines: only the complete one.
+    assert re.fullmatch(r"sweep py_mc: 10/10 samples in \d+\.\d s\n", err), err
 
 
 def test_builtin_studies():
@@ -303,15 +335,175 @@ def test_same_results_on_a_dask_local_cluster(dask_client, serial):
     assert_same(iw.sweep(SPEC, ex, chunk_size=3, table=False), serial)
 
 
-def test_a_dead_dask_worker_loses_only_its_chunk(dask_client, tmp_path, serial):
+def test_a_dask_client_as_it_is(dask_client, serial, cli_run, capfd):
+    # The Client itself (its futures are not concurrent.futures ones: iw.sweep waits on
+    # them with distributed.as_completed): the local rows and the CLI's, cell for cell.
+    t = iw.sweep(SPEC, executor=dask_client, chunk_size=3, table=False, progress=True)
+    assert_same(t, serial)
+    assert_same(t, cli_run[0])
+    out, err = capfd.readouterr()
+    assert out == "" and re.fullmatch(r"sweep py_mc: 10/10 samples in \d+\.\d s\n", err), err
+    # A sample asked for twice: two identical chunks (one Dask task, two futures), two rows.
+    part = iw.sweep(SPEC, dask_client, chunk_size=1, indices=[3, 3, 1], table=False)
+    assert part["index"].tolist() == [3, 3, 1]
+    assert part["rms_error_rad"].tolist() == serial["rms_error_rad"][[3, 3, 1]].tolist()
+
+
+def test_a_dask_client_retries_a_failing_chunk_then_keeps_its_rows_as_lost(dask_client, serial):
+    with pytest.warns(RuntimeWarning, match="2 samples lost"):
+        t = iw.sweep(SPEC, dask_client, chunk_size=2, retries=1, table=False, _chunk_fn=fail_always)
+    assert t["index"][t["outcome"] == "lost"].tolist() == [4, 5]
+    # The retry was a new task (attempt 1) that ran and raised again on a worker.
+    assert t["message"][4] == "chunk failed 2 times: MemoryError: chunk [4, 5] attempt 1"
+    keep = t["outcome"] != "lost"
+    assert_same({k: v[keep] for k, v in t.items()}, {k: v[keep] for k, v in serial.items()})
+
+
+@pytest.mark.parametrize("how", ["executor", "client"])
+def test_a_dead_dask_worker_loses_only_its_chunk(dask_client, tmp_path, serial, how):
     # The worker process exits; its nanny starts a new one and the scheduler runs the
     # chunk again (Dask's own retry, before iw.sweep's). The others are untouched.
     marker = tmp_path / "crashed"
     crash = functools.partial(crash_once, str(marker))
-    t = iw.sweep(SPEC, dask_client.get_executor(), chunk_size=2, table=False, _chunk_fn=crash)
+    ex = dask_client.get_executor() if how == "executor" else dask_client
+    t = iw.sweep(SPEC, ex, chunk_size=2, table=False, _chunk_fn=crash)
     assert marker.exists(), "the worker did die"
     assert_same(t, serial)
     dask_client.wait_for_workers(2, timeout=60)
+
+
+# --- Executors it cannot use --------------------------------------------------------
+
+
+class DoneFuture:
+    """A future-like object that is not a concurrent.futures.Future: result() and
+    add_done_callback() only."""
+
+    def __init__(self, value):
+        self.value = value
+
+    def result(self):
+        return self.value
+
+    def add_done_callback(self, fn):
+        fn(self)
+
+
+class InlineSubmitter:
+    """Not an Executor: runs each call at submit and returns a finished future."""
+
+    def __init__(self, wrap):
+        self.wrap = wrap
+        self.calls = 0
+
+    def submit(self, fn, *args):
+        self.calls += 1
+        if self.wrap:
+            return DoneFuture(fn(*args))
+        f = Future()
+        f.set_result(fn(*args))
+        return f
+
+
+def test_any_object_whose_submit_returns_futures(serial):
+    for wrap in (False, True):
+        sub = InlineSubmitter(wrap)
+        assert_same(iw.sweep(SPEC, sub, chunk_size=4, table=False), serial)
+        assert sub.calls == 3
+
+
+class NotAFuture:
+    def submit(self, fn, *args):
+        return fn(*args)  # the result itself, not a future
+
+
+def test_an_executor_it_cannot_use_is_refused_with_what_to_pass():
+    what = r"concurrent\.futures\.Executor.*distributed\.Client.*submit\(fn, \*args\)"
+    with pytest.raises(TypeError, match=r"got int \(for N local threads pass threads=N\)"):
+        iw.sweep(SPEC, 4)
+    with pytest.raises(TypeError, match="executor: expected None .*" + what + ".*; got object$"):
+        iw.sweep(SPEC, object())
+    with pytest.raises(TypeError, match="got the class ProcessPoolExecutor, not an instance"):
+        iw.sweep(SPEC, ProcessPoolExecutor)
+    with pytest.raises(TypeError, match="executor: submit returned a dict, not a future; expected None .*" + what):
+        iw.sweep(SPEC, NotAFuture())
+    from multiprocessing.pool import ThreadPool
+
+    with ThreadPool(1) as pool, pytest.raises(TypeError, match="; got ThreadPool$"):  # apply_async, no submit
+        iw.sweep(SPEC, pool)
+    with pytest.raises(TypeError, match="progress: expected None, True, False or a callable"):
+        iw.sweep(SPEC, progress="yes")
+
+
+# --- Progress -----------------------------------------------------------------------
+
+
+def test_progress_callable_on_the_native_path_keeps_rows_and_order(serial):
+    seen = []
+    t = iw.sweep(SPEC, threads=2, table=False, progress=lambda d, n: seen.append((d, n)))
+    assert_same(t, serial)
+    # In chunks: the first of one sample per thread, then bigger ones.
+    assert seen[0] == (2, N) and seen[-1] == (N, N) and len(seen) >= 2
+    assert all(a[0] < b[0] for a, b in zip(seen, seen[1:]))
+    order = [7, 2, 9, 0, 5, 1]
+    seen.clear()
+    part = iw.sweep(SPEC, threads=1, indices=order, table=False, progress=lambda d, n: seen.append((d, n)))
+    assert part["index"].tolist() == order
+    assert_same(part, {k: v[order] for k, v in serial.items()})
+    assert seen[0] == (1, 6) and seen[-1] == (6, 6)
+
+
+def test_progress_true_prints_a_line_on_the_native_path(serial, capfd):
+    t = iw.sweep(SPEC, table=False, progress=True)
+    assert_same(t, serial)
+    out, err = capfd.readouterr()
+    # Not a terminal, a short sweep: the complete line only.
+    assert out == "" and re.fullmatch(r"sweep py_mc: 10/10 samples in \d+\.\d s\n", err), err
+    iw.sweep(SPEC, table=False)
+    assert capfd.readouterr() == ("", ""), "silent by default"
+
+
+def test_progress_true_prints_lines_on_the_executor_path(serial, capfd, monkeypatch):
+    monkeypatch.setattr(_sweep, "_LINE_EVERY_S", 0.0)  # a line after every chunk
+    with ThreadPoolExecutor(2) as pool:
+        t = iw.sweep(SPEC, pool, chunk_size=3, table=False, progress=True)
+    assert_same(t, serial)
+    lines = capfd.readouterr().err.splitlines()
+    assert len(lines) == 4, lines  # chunks of 3, 3, 3, 1
+    done = [int(re.match(r"sweep py_mc: (\d+)/10 samples", x).group(1)) for x in lines]
+    assert done[-1] == 10 and sorted(done) == done and done[0] in (1, 3)
+    assert all(re.fullmatch(r"sweep py_mc: \d/10 samples, \d+\.\d s elapsed, ~\d+\.\d s left", x) for x in lines[:-1])
+    assert re.fullmatch(r"sweep py_mc: 10/10 samples in \d+\.\d s", lines[-1])
+
+
+class FakeTerminal(io.StringIO):
+    def isatty(self):
+        return True
+
+
+def test_progress_bar_is_redrawn_in_place_on_a_terminal(serial, monkeypatch):
+    term = FakeTerminal()
+    monkeypatch.setattr(sys, "stderr", term)
+    monkeypatch.setattr(_sweep, "_REDRAW_EVERY_S", 0.0)
+    t = iw.sweep(SPEC, threads=2, table=False, progress=True)
+    assert_same(t, serial)
+    text = term.getvalue()
+    assert text.startswith("\r[######......") and text.endswith("\n") and text.count("\n") == 1, repr(text)
+    draws = text.split("\r")[1:]
+    assert len(draws) >= 2  # the first chunk, then the last
+    assert draws[-1].startswith("[" + "#" * 30 + "] sweep py_mc: 10/10 samples in ")
+    # An exception mid-sweep ends the line it left open.
+    bar = _sweep._TextBar("sweep x", FakeTerminal())
+    bar(3, 10)
+    bar.close()
+    assert bar.stream.getvalue().endswith(" left\n")
+
+
+def test_progress_durations():
+    assert [_sweep._duration(s) for s in (0.04, 9.94, 35.2, 125, 7199.4, 11220)] == [
+        "0.0 s", "9.9 s", "35 s", "2 min 05 s", "119 min 59 s", "3 h 07 min"
+    ]
+    assert _sweep._progress_text("sweep x", 120, 400, 35.0) == "sweep x: 120/400 samples, 35 s elapsed, ~82 s left"
 
 
 # --- The built-in robustness study --------------------------------------------------

@@ -5,8 +5,12 @@
 //! control), prints the summary tables and writes `out/human_icub_rc.mcap`
 //! (open it in Foxglove).
 
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
 
 use clap::{Parser, Subcommand};
 use icub_dynamics::{Model, Params};
@@ -55,6 +59,11 @@ enum Command {
         /// Worker threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+        /// When stderr is not a terminal (a log file, a pipe, CI): seconds between two
+        /// progress lines. On a terminal a progress bar is drawn instead.
+        #[arg(long, default_value_t = 5.0, value_name = "SECONDS")]
+        progress_every: f64,
+        /// No progress bar or lines.
         #[arg(long, short)]
         quiet: bool,
     },
@@ -89,6 +98,116 @@ impl Recorder for Progress {
     }
 }
 
+/// `0.4 s`, `35 s`, `2 min 05 s`, `3 h 07 min` (as `iw.sweep(progress=True)` writes them).
+fn duration(seconds: f64) -> String {
+    if seconds < 10.0 {
+        return format!("{seconds:.1} s");
+    }
+    if seconds < 120.0 {
+        return format!("{seconds:.0} s");
+    }
+    let s = seconds.round() as u64;
+    if s < 7200 {
+        format!("{} min {:02} s", s / 60, s % 60)
+    } else {
+        format!("{} h {:02} min", s / 3600, s % 3600 / 60)
+    }
+}
+
+/// Progress of `icub-sim sweep` when stderr is not a terminal: a plain line every
+/// `every` (`sweep NAME: 120/400 samples, 35 s elapsed, ~80 s left`), none for a
+/// sweep shorter than that, and the complete line at the end.
+struct ProgressLines {
+    name: String,
+    total: usize,
+    every: Duration,
+    started: Instant,
+    done: AtomicUsize,
+    last: Mutex<Instant>,
+}
+
+impl ProgressLines {
+    fn new(name: &str, total: usize, every: Duration) -> Self {
+        let started = Instant::now();
+        Self { name: name.to_string(), total, every, started, done: AtomicUsize::new(0), last: Mutex::new(started) }
+    }
+
+    /// One sample done (from any worker thread).
+    fn inc(&self) {
+        self.done.fetch_add(1, Ordering::Relaxed);
+        // A worker that finds another one writing does not wait for it.
+        let Ok(mut last) = self.last.try_lock() else { return };
+        let now = Instant::now();
+        // Read under the lock, so the lines' counts never go back.
+        let done = self.done.load(Ordering::Relaxed);
+        if done < self.total && now.duration_since(*last) >= self.every {
+            *last = now;
+            let elapsed = now.duration_since(self.started).as_secs_f64();
+            let left = elapsed / done as f64 * (self.total - done) as f64;
+            eprintln!(
+                "sweep {}: {done}/{} samples, {} elapsed, ~{} left",
+                self.name,
+                self.total,
+                duration(elapsed),
+                duration(left)
+            );
+        }
+    }
+
+    fn finish(&self) {
+        let done = self.done.load(Ordering::Relaxed);
+        eprintln!(
+            "sweep {}: {done}/{} samples in {}",
+            self.name,
+            self.total,
+            duration(self.started.elapsed().as_secs_f64())
+        );
+    }
+}
+
+/// How `icub-sim sweep` shows progress on stderr.
+enum SweepProgress {
+    Quiet,
+    /// A terminal: indicatif's bar, redrawn in place.
+    Bar(ProgressBar),
+    /// Not a terminal: plain lines.
+    Lines(ProgressLines),
+}
+
+impl SweepProgress {
+    /// Nothing (`--quiet`), a bar on a terminal, else a line every `every`.
+    fn new(quiet: bool, name: &str, count: usize, every: Duration) -> Self {
+        if quiet {
+            SweepProgress::Quiet
+        } else if std::io::stderr().is_terminal() {
+            let bar = ProgressBar::new(count as u64);
+            bar.set_style(
+                ProgressStyle::with_template("{bar:40} {pos}/{len} samples ({elapsed}, eta {eta})")
+                    .expect("valid template"),
+            );
+            SweepProgress::Bar(bar)
+        } else {
+            SweepProgress::Lines(ProgressLines::new(name, count, every))
+        }
+    }
+
+    fn inc(&self) {
+        match self {
+            Self::Quiet => {}
+            Self::Bar(b) => b.inc(1),
+            Self::Lines(l) => l.inc(),
+        }
+    }
+
+    fn finish(&self) {
+        match self {
+            Self::Quiet => {}
+            Self::Bar(b) => b.finish_and_clear(),
+            Self::Lines(l) => l.finish(),
+        }
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -96,8 +215,8 @@ fn main() -> ExitCode {
         Some(Command::Run { scenario, out, csv, no_log, quiet }) => {
             run(scenario.as_deref().unwrap_or(DEFAULT_SCENARIO), out, csv, no_log, quiet)
         }
-        Some(Command::Sweep { spec, out, only, dump, threads, quiet }) => {
-            sweep(&spec, &out, only, dump, threads, quiet)
+        Some(Command::Sweep { spec, out, only, dump, threads, progress_every, quiet }) => {
+            sweep(&spec, &out, only, dump, threads, progress_every, quiet)
         }
         Some(Command::Scenarios) => {
             for (name, _) in BUILTIN {
@@ -185,9 +304,12 @@ fn sweep(
     only: Option<Vec<usize>>,
     dump: Option<usize>,
     threads: Option<usize>,
+    progress_every: f64,
     quiet: bool,
 ) -> Result<(), String> {
     use icub_sim::study::sweep::{SweepSpec, run_sweep, write_csv_header, write_csv_rows};
+    let every = Duration::try_from_secs_f64(progress_every)
+        .map_err(|_| format!("--progress-every: expected a number of seconds >= 0, got {progress_every}"))?;
     let name = spec_path.to_string_lossy();
     let (spec, dir) = if !spec_path.exists() && !name.ends_with(".toml") {
         (SweepSpec::builtin(&name).map_err(|e| e.to_string())?, PathBuf::new())
@@ -216,10 +338,7 @@ fn sweep(
         return Err(format!("sweep `{}`: sample index {bad} is past the {n} samples", spec.name));
     }
     let count = only.as_ref().map_or(n, Vec::len);
-    let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new(count as u64) };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} samples ({elapsed}, eta {eta})").expect("valid template"),
-    );
+    let progress = SweepProgress::new(quiet, &spec.name, count, every);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
         .build()
@@ -232,8 +351,9 @@ fn sweep(
     for start in (0..count).step_by(SWEEP_BATCH) {
         let end = (start + SWEEP_BATCH).min(count);
         let batch: Vec<usize> = only.as_ref().map_or_else(|| (start..end).collect(), |v| v[start..end].to_vec());
-        let rows =
-            pool.install(|| run_sweep(&spec, Some(&dir), Some(&batch), &|| bar.inc(1))).map_err(|e| e.to_string())?;
+        let rows = pool
+            .install(|| run_sweep(&spec, Some(&dir), Some(&batch), &|| progress.inc()))
+            .map_err(|e| e.to_string())?;
         write_csv_rows(&rows, &mut file).and_then(|_| std::io::Write::flush(&mut file)).map_err(cannot_write)?;
         done += rows.len();
         ok += rows.iter().filter(|r| r.succeeded()).count();
@@ -241,7 +361,7 @@ fn sweep(
             *outcomes.entry(r.outcome.clone()).or_default() += 1;
         }
     }
-    bar.finish_and_clear();
+    progress.finish();
     let wall = started.elapsed().as_secs_f64();
     println!("sweep: {} ({done} samples, {} threads)", spec.name, pool.current_num_threads());
     println!("completed: {ok} of {done} ({:.1} %); outcomes: {outcomes:?}", 100.0 * ok as f64 / done.max(1) as f64);
