@@ -19,7 +19,8 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 # references of iw.c2d and iw.dlqr (test_control.py); matplotlib and pillow draw the
 # figures and the walk GIF of `python -m icub_walk.figures` (test_figures.py); dask and
 # distributed run sweeps on a LocalCluster and pandas gives their results as a DataFrame
-# (test_sweep.py; without pandas iw.sweep returns a dict of numpy arrays, also tested).
+# (test_sweep.py; without pandas iw.sweep returns a dict of numpy arrays, also tested);
+# gymnasium runs icub_walk.envs, the Gymnasium environments (test_envs.py, check_env).
 PY_DEPS=(
     "maturin==1.16.0"
     "numpy==2.4.6"
@@ -36,6 +37,7 @@ PY_DEPS=(
     "dask==2026.11.0"
     "distributed==2026.11.0"
     "pandas==3.1.2"
+    "gymnasium==1.4.0"
 )
 
 if [ ! -x .venv/bin/python ]; then

@@ -20,7 +20,7 @@ def run(script: Path, *args: str, cwd: Path) -> str:
 
 def test_every_example_is_tested():
     assert sorted(p.name for p in EXAMPLES.glob("*.py")) == ["linearize_lqr.py", "model_basics.py",
-                                                            "simulate_and_plot.py"]
+                                                            "rl_policies.py", "simulate_and_plot.py"]
 
 
 def test_model_basics(tmp_path):
@@ -39,6 +39,17 @@ def test_linearize_lqr(tmp_path):
     pytest.importorskip("control")
     out = run(EXAMPLES / "linearize_lqr.py", cwd=tmp_path)
     assert "python-control's dlqr agrees" in out and "stance-knee error" in out
+
+
+def test_rl_policies(tmp_path):
+    pytest.importorskip("gymnasium")
+    out = run(EXAMPLES / "rl_policies.py", "--episodes", "2", "--max-steps", "1500", "--robots", "2", cwd=tmp_path)
+    blocks = out.split("random (torque mode):")
+    assert len(blocks) == 2 and "scripted on IcubWalkVectorEnv (2 robots):" in blocks[1]
+    scripted = blocks[0].split("residual noise")[0]
+    assert scripted.count("1500 periods (1.500 s)") == 2 and scripted.count("1 steps, truncated") == 2
+    random_part = blocks[1].split("scripted on")[0]
+    assert "truncated" not in random_part and random_part.count("episode") == 2
 
 
 def test_overhead_benchmark(tmp_path):

@@ -190,6 +190,9 @@ BAD_PARAMS = [None, 1, "x", {}, [], {**iw.Model().params, "gravity_m_s2": math.n
               {**iw.Model().params, "shank": {**iw.Model().params["shank"], "mass_kg": -1.0}}]
 BAD_INDICES = [None, "x", [-1], [10**9], [1.5], [None], 5, [2**70]]
 THREADS = ["x", -1, 2**70, 1.5]
+# Robot selections of a VectorSimulator of 2 (indices 0 and 1, or a bool mask (2,)).
+BAD_ROBOTS = ["x", 1, True, [2], [-1], [0, 0], [1.5], [None], [2**70], [[0]], np.zeros(2), np.ones(3, dtype=bool),
+              np.array([2**63], dtype=np.uint64), np.zeros(2, dtype=complex), {}, HUGE]
 
 
 def arg(valid, bads):
@@ -281,9 +284,11 @@ def entry_points():
                              "q0": arg(None, bad_arrays((2, 6), optional=True)),
                              "auto_reset": arg(False, BOOLS)}),
         "VectorSimulator.step": (iw.VectorSimulator(2, ground=False).step, [arg(np.zeros((2, 6)), bad_arrays((2, 6)))],
-                                 {}),
+                                 {"tau_after_impact": arg(None, bad_arrays((2, 6), optional=True))}),
         "VectorSimulator.reset": (iw.VectorSimulator(2, ground=False).reset, [],
-                                  {"q0": arg(None, bad_arrays((2, 6), optional=True))}),
+                                  {"q0": arg(None, bad_arrays((2, 6), optional=True)),
+                                   "qd0": arg(None, bad_arrays((2, 6), optional=True)),
+                                   "robots": arg(None, BAD_ROBOTS)}),
         "SimResult.from_native": (iw.SimResult.from_native, [arg(None, [None, 1, "x", {}, [], {"summary": 1}])], {}),
         "SimResult.keys": (result.keys, [], {}),
         "native.record_layout": (native.record_layout, [], {}),

@@ -170,3 +170,121 @@ def test_vector_simulator_bad_input():
     tau[1, 2] = np.nan
     with pytest.raises(ValueError, match=r"tau\[1, 2\]"):
         vs.step(tau)
+
+
+def walk_pd_torques():
+    """walk_pd's log as a replay: the initial state and, per sample, the torque held
+    and the torque held after a touchdown in that period (the same if none)."""
+    r = iw.simulate("walk_pd")
+    after = np.array(r.tau, dtype=np.float64)
+    impacts = iter(r.impacts)
+    e = next(impacts, None)
+    for k in range(r.n):
+        if e is not None and e["t"] < r.t[k] + 1e-3 and r.step[k] == e["step"]:
+            after[k] = e["tau_after"]
+            e = next(impacts, None)
+    return r, np.asarray(r.tau, dtype=np.float64), after
+
+
+def test_resetting_some_robots_leaves_the_others_bit_for_bit():
+    """Three robots replay walk_pd's logged torques (tau_after_impact included) on the
+    ground; robot 1 is reset alone after the first touchdown (an index), robots 0
+    and 2 later (a mask, with q0/qd0 given). Every period each robot equals a single
+    Simulator stepped the same way (a fresh one for a reset robot): state, impact,
+    outcome, time, steps, stance ankle and time since touchdown, bit for bit. At
+    each reset the other robots' state and properties do not change at all."""
+    r, tau, after = walk_pd_torques()
+    q0, qd0 = np.asarray(r.q[0]), np.asarray(r.qd[0])
+    n = 3
+    vs = iw.VectorSimulator(n, q0=q0, qd0=qd0)
+    singles = [iw.Simulator(q0=q0, qd0=qd0) for _ in range(n)]
+    clock = np.zeros(n, dtype=int)  # the logged sample each robot replays next
+    touchdowns = 0
+
+    def props():
+        return [vs.q, vs.qd, vs.t_s, vs.steps, vs.stance_ankle_x_m, vs.t_step_s, np.array(vs.outcome)]
+
+    for t in range(2200):
+        if t in (900, 1300):
+            picked = [1] if t == 900 else np.array([True, False, True])
+            idx = [1] if t == 900 else [0, 2]
+            others = np.setdiff1d(np.arange(n), idx)
+            before = props()
+            if t == 900:
+                out = vs.reset(robots=picked)
+            else:
+                out = vs.reset(np.tile(q0, (2, 1)), qd0, robots=picked)
+            for b, a in zip(before, props()):
+                np.testing.assert_array_equal(a[others], b[others])
+            np.testing.assert_array_equal(out["q"], vs.q)
+            assert (out["t_s"][idx] == 0.0).all() and not out["impact"].any() and not out["done"].any()
+            for i in idx:
+                singles[i] = iw.Simulator(q0=q0, qd0=qd0)
+                clock[i] = 0
+        k = clock
+        out = vs.step(tau[k], tau_after_impact=after[k])
+        for i, s in enumerate(singles):
+            info = s.step(tau[k[i]], tau_after_impact=after[k[i]])
+            np.testing.assert_array_equal(out["q"][i], info["q"], err_msg=f"robot {i}, period {t}")
+            np.testing.assert_array_equal(out["qd"][i], info["qd"], err_msg=f"robot {i}, period {t}")
+            assert out["impact"][i] == info["impact"] and out["outcome"][i] == info["outcome"] is None
+            assert out["t_s"][i] == s.t_s and out["steps"][i] == s.steps
+            assert vs.stance_ankle_x_m[i] == s.stance_ankle_x_m and vs.t_step_s[i] == s.t_step_s
+            touchdowns += info["impact"]
+        clock += 1
+    # Every robot landed 0.8 s after its start and 0.8 s after its reset.
+    assert touchdowns == 6 and (vs.stance_ankle_x_m > 0.07).all() and (vs.steps == 1).all()
+    np.testing.assert_array_equal(vs.stance_ankle_x_m[1], r.stance_ankle_x[clock[1]])
+    # The time since the touchdown: the rest of the touchdown's period, then 1 ms a period.
+    td = r.impacts[0]["t"]
+    assert vs.t_step_s[1] == pytest.approx(clock[1] * 1e-3 - td, abs=1e-12)
+
+
+def test_vector_reset_keeps_the_old_signature_and_the_new_initial_state():
+    vs = iw.VectorSimulator(3, ground=False, auto_reset=True)
+    vs.step(np.ones((3, 6)))
+    q = np.arange(18.0).reshape(3, 6) * 0.01
+    out = vs.reset(q)  # (n, 6), every robot
+    np.testing.assert_array_equal(out["q"], q)
+    np.testing.assert_array_equal(vs.t_s, 0.0)
+    vs.step(np.ones((3, 6)))
+    out = vs.reset()  # the initial state set by the last reset
+    np.testing.assert_array_equal(out["q"], q)
+    out = vs.reset(np.full(6, 0.1), robots=[2])
+    np.testing.assert_array_equal(out["q"][:2], q[:2])
+    np.testing.assert_array_equal(out["q"][2], np.full(6, 0.1))
+    out = vs.reset(robots=[])  # nothing selected: nothing changes
+    np.testing.assert_array_equal(out["q"][2], np.full(6, 0.1))
+
+
+def test_vector_reset_and_step_bad_input_names_the_argument_and_changes_nothing():
+    vs = iw.VectorSimulator(4, ground=False)
+    vs.step(np.ones((4, 6)))
+    before = vs.q, vs.t_s
+    bad = [
+        ({"robots": [4]}, r"robots\[0\] = 4 is out of range: expected 0 to 3 \(4 robots\)"),
+        ({"robots": [0, -1]}, r"robots\[1\] = -1 is out of range"),
+        ({"robots": [1, 1]}, r"robots\[1\] = 1 selects robot 1 a second time"),
+        ({"robots": np.array([True, False])}, r"robots: a boolean mask must have shape \(4,\), got \(2,\)"),
+        ({"robots": [0.5]}, "robots: expected an index array or a boolean mask of shape \\(4,\\), got dtype float64"),
+        ({"robots": 1}, r"robots: .* got shape \(\)"),
+        ({"robots": "x"}, "robots: .* got a string"),
+        ({"robots": [2**70]}, "robots: .* got dtype object"),
+        ({"q0": np.zeros((3, 6)), "robots": [0, 1]}, r"q0: expected shape \(2, 6\), got \(3, 6\)"),
+        ({"q0": np.zeros(5), "robots": [0]}, r"q0: expected shape \(6,\), got \(5,\)"),
+        ({"q0": np.zeros((4, 6)), "qd0": np.full((4, 6), np.nan)}, r"qd0\[0, 0\] is not finite \(nan\)"),
+        ({"q0": [[0.0] * 6, [np.inf] + [0.0] * 5], "robots": [3, 1]}, r"q0\[1, 0\] is not finite \(inf\)"),
+        ({"q0": [[0.0, 1.0], [2.0]]}, "q0: cannot convert"),
+    ]
+    for kwargs, match in bad:
+        with pytest.raises(ValueError, match=match):
+            vs.reset(**kwargs)
+        np.testing.assert_array_equal(vs.q, before[0])
+        np.testing.assert_array_equal(vs.t_s, before[1])
+    with pytest.raises(ValueError, match=r"tau_after_impact: expected shape \(4, 6\), got \(6,\)"):
+        vs.step(np.zeros((4, 6)), tau_after_impact=np.zeros(6))
+    after = np.zeros((4, 6))
+    after[2, 5] = np.nan
+    with pytest.raises(ValueError, match=r"tau_after_impact\[2, 5\] is not finite \(nan\)"):
+        vs.step(np.zeros((4, 6)), tau_after_impact=after)
+    np.testing.assert_array_equal(vs.t_s, before[1])
