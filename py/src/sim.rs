@@ -3,7 +3,7 @@
 //! releases the GIL.
 
 use icub_sim::analysis::tracking::TrackingReport;
-use icub_sim::io::log::{LateralSummaryMsg, McapRecorder, SummaryMsg};
+use icub_sim::io::log::{LateralSummaryMsg, McapOptions, McapRecorder, SummaryMsg};
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
@@ -18,7 +18,7 @@ use numpy::PyArray1;
 use numpy::prelude::*;
 use pyo3::exceptions::{PyOSError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyString};
+use pyo3::types::{PyBool, PyDict, PyList, PyString};
 
 use crate::errors::scenario_error;
 use crate::user::{PyController, table_reference};
@@ -138,11 +138,13 @@ fn run(
 /// message as a dict.
 ///
 /// ``mcap``: also write the run's MCAP log to this path, as the ``icub-sim`` CLI
-/// does (``OSError`` if it cannot be created).
+/// does (``OSError`` if it cannot be created). ``log_start``: the log's time
+/// base, ``"now"`` (the wall clock at the run's start) or seconds since the
+/// Unix epoch; default None, the simulated time from 0.
 ///
 /// Raises ``icub_walk.ScenarioError`` (a ``ValueError``) naming the key for a bad scenario.
 #[pyfunction]
-#[pyo3(signature = (scenario, *, mcap = None, controller = None, controller_qdd = false, reference = None))]
+#[pyo3(signature = (scenario, *, mcap = None, controller = None, controller_qdd = false, reference = None, log_start = None))]
 pub fn simulate<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
@@ -150,13 +152,20 @@ pub fn simulate<'py>(
     controller: Option<&Bound<'py, PyAny>>,
     controller_qdd: bool,
     reference: Option<&Bound<'py, PyAny>>,
+    log_start: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let log_start_unix_ns = log_start.map(log_start_ns).transpose()?;
+    if log_start_unix_ns.is_some() && mcap.is_none() {
+        return Err(PyValueError::new_err("log_start: given without mcap (it is the MCAP log's time base)"));
+    }
     let (sc, base) = load_scenario(py, scenario)?;
     let table = reference.map(table_reference).transpose()?;
     let user = controller.map(|c| PyController::new(c, controller_qdd)).transpose()?;
     let log = match mcap {
         Some(path) => {
-            Some(py.detach(|| McapRecorder::create(&path)).map_err(|e| PyOSError::new_err(format!("mcap: {e}")))?)
+            let options = McapOptions { log_start_unix_ns, ..Default::default() };
+            let log = py.detach(|| McapRecorder::create_with(&path, options));
+            Some(log.map_err(|e| PyOSError::new_err(format!("mcap: {e}")))?)
         }
         None => None,
     };
@@ -303,4 +312,25 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(record_layout, m)?)?;
     m.add_function(wrap_pyfunction!(scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(scenario, m)?)
+}
+
+/// ``log_start``: ``"now"``, or seconds since the Unix epoch (a finite number >= 0), in ns.
+fn log_start_ns(v: &Bound<'_, PyAny>) -> PyResult<u64> {
+    if let Ok(s) = v.extract::<String>() {
+        if s == "now" {
+            return Ok(icub_sim::io::log::unix_now_ns());
+        }
+        return Err(PyValueError::new_err(format!(
+            "log_start: expected \"now\" or seconds since the Unix epoch, got {s:?}"
+        )));
+    }
+    match v.extract::<f64>() {
+        Ok(s) if !v.is_instance_of::<PyBool>() && s.is_finite() && s >= 0.0 && s * 1e9 < u64::MAX as f64 / 2.0 => {
+            Ok((s * 1e9).round() as u64)
+        }
+        _ => Err(PyValueError::new_err(format!(
+            "log_start: expected \"now\" or seconds since the Unix epoch (a finite number >= 0), got {}",
+            v.repr()?
+        ))),
+    }
 }

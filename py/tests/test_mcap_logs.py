@@ -218,3 +218,37 @@ def test_sigkill_of_a_cli_run_leaves_whole_simulated_seconds(icub_sim_cli, tmp_p
     assert n >= 3000 and n % 1000 == 0, f"{n} samples: whole simulated seconds, flushed at each"
     for topic in PER_SAMPLE:
         assert seen[topic] == [k * MS for k in range(n)], topic
+
+
+def test_a_log_start_gives_dated_log_times(tmp_path):
+    """``log_start``: every message's log time is the start plus the simulated time
+    (so Foxglove shows real dates); the messages and the run read back are unchanged."""
+    import icub_walk as iw
+
+    sc = iw.scenario("walk_pd")
+    sc["sim"]["duration_s"] = 0.5
+    start_s = 1766620800.25  # 2025-12-25 00:00:00.25 UTC
+    iw.simulate(sc, mcap=tmp_path / "plain.mcap")
+    iw.simulate(sc, mcap=tmp_path / "dated.mcap", log_start=start_s)
+
+    def messages(p):
+        with open(p, "rb") as f:
+            return [(c.topic, m.log_time, m.publish_time, m.data) for _, c, m in make_reader(f).iter_messages()]
+
+    plain, dated = messages(tmp_path / "plain.mcap"), messages(tmp_path / "dated.mcap")
+    assert len(plain) == len(dated) > 2500
+    start_ns = round(start_s * 1e9)
+    for (tp, lp, _, dp), (td, ld, pd, dd) in zip(plain, dated):
+        assert (tp, dp) == (td, dd) and ld == pd == start_ns + lp
+    a, b = iw.read_mcap(tmp_path / "plain.mcap"), iw.read_mcap(tmp_path / "dated.mcap")
+    assert (a.t == b.t).all() and (a.q == b.q).all()
+    # "now": the wall clock at the run's start.
+    before = time.time()
+    iw.simulate(sc, mcap=tmp_path / "now.mcap", log_start="now")
+    first = messages(tmp_path / "now.mcap")[0][1] / 1e9
+    assert before - 1.0 < first < time.time() + 1.0
+    for bad in ("yesterday", -1.0, float("nan"), True):
+        with pytest.raises(ValueError, match="log_start"):
+            iw.simulate(sc, mcap=tmp_path / "bad.mcap", log_start=bad)
+    with pytest.raises(ValueError, match="log_start: given without mcap"):
+        iw.simulate(sc, log_start="now")

@@ -39,6 +39,10 @@ enum Command {
         /// Write no MCAP log.
         #[arg(long)]
         no_log: bool,
+        /// The MCAP log's time base: `now` (the wall clock at the run's start) or
+        /// seconds since the Unix epoch; default: the simulated time from 0.
+        #[arg(long, value_name = "now|UNIX_SECONDS")]
+        log_start: Option<String>,
         /// No progress bar.
         #[arg(long, short)]
         quiet: bool,
@@ -211,9 +215,10 @@ impl SweepProgress {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        None => run(DEFAULT_SCENARIO, None, None, false, false),
-        Some(Command::Run { scenario, out, csv, no_log, quiet }) => {
-            run(scenario.as_deref().unwrap_or(DEFAULT_SCENARIO), out, csv, no_log, quiet)
+        None => run(DEFAULT_SCENARIO, LogOptions { out: None, csv: None, no_log: false, log_start: None }, false),
+        Some(Command::Run { scenario, out, csv, no_log, log_start, quiet }) => {
+            let log = LogOptions { out, csv, no_log, log_start };
+            run(scenario.as_deref().unwrap_or(DEFAULT_SCENARIO), log, quiet)
         }
         Some(Command::Sweep { spec, out, only, dump, threads, progress_every, quiet }) => {
             sweep(&spec, &out, only, dump, threads, progress_every, quiet)
@@ -257,7 +262,28 @@ fn lateral_model_summary(params: Option<PathBuf>) -> Result<(), String> {
     Ok(())
 }
 
-fn run(name: &str, out: Option<PathBuf>, csv: Option<PathBuf>, no_log: bool, quiet: bool) -> Result<(), String> {
+/// Where `icub-sim run` writes its logs.
+struct LogOptions {
+    out: Option<PathBuf>,
+    csv: Option<PathBuf>,
+    no_log: bool,
+    log_start: Option<String>,
+}
+
+/// `--log-start`: `now`, or seconds since the Unix epoch, in ns.
+fn log_start_ns(text: &str) -> Result<u64, String> {
+    if text == "now" {
+        return Ok(icub_sim::io::log::unix_now_ns());
+    }
+    match text.parse::<f64>() {
+        Ok(s) if s.is_finite() && s >= 0.0 && s * 1e9 < u64::MAX as f64 / 2.0 => Ok((s * 1e9).round() as u64),
+        _ => Err(format!("--log-start: expected `now` or seconds since the Unix epoch (>= 0), got `{text}`")),
+    }
+}
+
+fn run(name: &str, log: LogOptions, quiet: bool) -> Result<(), String> {
+    let LogOptions { out, csv, no_log, log_start } = log;
+    let log_start_unix_ns = log_start.as_deref().map(log_start_ns).transpose()?;
     let (scenario, path) = Scenario::load(name).map_err(|e| e.to_string())?;
     let base = path.as_deref().and_then(|p| p.parent()).map(|p| p.to_path_buf());
     // Build (and so validate) everything before any log is opened: a scenario that
@@ -273,7 +299,8 @@ fn run(name: &str, out: Option<PathBuf>, csv: Option<PathBuf>, no_log: bool, qui
         if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).map_err(|e| format!("cannot create `{}`: {e}", dir.display()))?;
         }
-        all.push(Box::new(icub_sim::io::log::McapRecorder::create(p).map_err(|e| e.to_string())?));
+        let options = icub_sim::io::log::McapOptions { log_start_unix_ns, ..Default::default() };
+        all.push(Box::new(icub_sim::io::log::McapRecorder::create_with(p, options).map_err(|e| e.to_string())?));
     }
     if let Some(dir) = &csv {
         all.push(Box::new(icub_sim::io::log::CsvRecorder::create(dir).map_err(|e| e.to_string())?));

@@ -304,3 +304,20 @@ fn a_sweep_longer_than_a_batch_writes_every_row_in_order() {
     assert_eq!(&some[1..], &[lines[4096], lines[4097], lines[5000]]);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `--log-start`: a bad value exits 2 naming the option; `now` dates the log.
+#[test]
+fn log_start_is_checked_and_dates_the_log() {
+    let o = icub_sim().args(["run", "hold_pinned", "-q", "--no-log", "--log-start", "soon"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--log-start: expected `now` or seconds since the Unix epoch (>= 0), got `soon`"), "{err}");
+    let out = std::env::temp_dir().join(format!("icub_log_start_{}.mcap", std::process::id()));
+    let o =
+        icub_sim().args(["run", "hold_pinned", "-q", "--log-start", "1766620800", "--out"]).arg(&out).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let bytes = std::fs::read(&out).unwrap();
+    let first = mcap::MessageStream::new(&bytes).unwrap().next().unwrap().unwrap();
+    assert_eq!(first.log_time, 1_766_620_800_000_000_000);
+    std::fs::remove_file(&out).unwrap();
+}

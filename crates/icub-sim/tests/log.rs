@@ -336,3 +336,37 @@ fn named_joints_are_the_indexed_ones() {
     }
     assert_eq!(n, 1500);
 }
+
+/// A time base (`McapOptions::log_start_unix_ns`) shifts every message's log
+/// and publish time by the start and changes nothing else: the same messages,
+/// the simulated time in each, the same run read back.
+#[test]
+fn a_log_start_shifts_every_log_time_and_nothing_else() {
+    let dir = tmp_dir("log_start");
+    let (plain, dated) = (dir.join("plain.mcap"), dir.join("dated.mcap"));
+    let start_ns = 1_766_620_800_123_456_789u64; // 2025-12-25 00:00:00.123456789 UTC
+    logged_walk(&plain, 1.5);
+    let opts = McapOptions { log_start_unix_ns: Some(start_ns), ..McapOptions::default() };
+    let mut rec = (McapRecorder::create_with(&dated, opts).unwrap(), MemoryRecorder::default());
+    walk(1.5, &mut rec);
+    let (a, b) = (std::fs::read(&plain).unwrap(), std::fs::read(&dated).unwrap());
+    let a: Vec<_> = mcap::MessageStream::new(&a).unwrap().map(Result::unwrap).collect();
+    let b: Vec<_> = mcap::MessageStream::new(&b).unwrap().map(Result::unwrap).collect();
+    assert_eq!(a.len(), b.len());
+    assert!(a.len() > 5 * 1500);
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!((&x.channel.topic, x.sequence, &x.data), (&y.channel.topic, y.sequence, &y.data));
+        assert_eq!(y.log_time, start_ns + x.log_time, "{}", x.channel.topic);
+        assert_eq!(y.publish_time, y.log_time);
+        let v: serde_json::Value = serde_json::from_slice(&y.data).unwrap();
+        if let Some(t) = v.get("t_s").and_then(serde_json::Value::as_f64) {
+            assert_eq!(y.log_time - start_ns, (t * 1e9).round() as u64, "the simulated time stays in t_s");
+        }
+    }
+    assert_eq!(read_mcap(&dated).unwrap().samples, read_mcap(&plain).unwrap().samples);
+    // The file says which time base it has.
+    let summary = mcap::Summary::read(&std::fs::read(&dated).unwrap()).unwrap().unwrap();
+    assert!(summary.stats.is_some());
+    let text = String::from_utf8_lossy(&std::fs::read(&dated).unwrap()).into_owned();
+    assert!(text.contains(&format!("log_start_unix_ns = {start_ns}")));
+}

@@ -161,10 +161,12 @@ def simulate(
     controller: Any = None,
     controller_qdd: bool = False,
     reference: Optional[Mapping[str, Any]] = None,
+    log_start: Union[str, float, None] = None,
 ) -> dict[str, Any]:
     """Runs a scenario (built-in name, TOML path or dict); returns arrays and a summary.
 
-    ``mcap``: also write the MCAP run log there. ``controller``: an object with
+    ``mcap``: also write the MCAP run log there (``log_start``: its time base,
+    ``"now"`` or seconds since the Unix epoch). ``controller``: an object with
     ``update(t_s, q, qd, q_ref, qd_ref[, qdd_ref])`` (``controller_qdd``: pass
     ``qdd_ref``); ``reference``: a dict of arrays. ``controller_error`` in the
     result holds what the controller raised, or None. ``icub_walk.simulate``

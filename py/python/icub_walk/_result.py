@@ -223,6 +223,7 @@ def simulate(
     mcap: Union[str, os.PathLike[str], None] = None,
     controller: Any = None,
     reference: Optional[Mapping[str, Any]] = None,
+    log_start: Union[str, float, None] = None,
 ) -> SimResult:
     """Runs a scenario and returns its record as a :class:`SimResult`.
 
@@ -231,6 +232,10 @@ def simulate(
     ``sim``, ``gait``, ``controller``, ``initial``; :func:`scenario` gives the
     dict of a built-in one to edit). ``mcap``: also write the MCAP log there,
     as the ``icub-sim`` CLI does (read it back with :func:`read_mcap`).
+    ``log_start``: the log's time base, ``"now"`` (the wall clock at the run's
+    start) or seconds since the Unix epoch, so that viewers such as Foxglove show
+    real dates; default None: the simulated time from 0 (1970 in a viewer). The
+    messages keep the simulated time in ``t_s`` either way.
 
     ``controller``: your own controller in place of the scenario's
     ``[controller]``: an object whose ``update(t_s, q, qd, q_ref, qd_ref)``
@@ -269,7 +274,14 @@ def simulate(
         controller = _Function(controller)
     with_qdd = controller is not None and _takes_qdd(getattr(controller, "update", None))
     raw = dict(
-        _native.simulate(scenario, mcap=mcap, controller=controller, controller_qdd=with_qdd, reference=reference)
+        _native.simulate(
+            scenario,
+            mcap=mcap,
+            controller=controller,
+            controller_qdd=with_qdd,
+            reference=reference,
+            log_start=log_start,
+        )
     )
     raised = raw.pop("controller_error", None)
     result = SimResult.from_native(raw)

@@ -40,12 +40,24 @@ pub struct McapOptions {
     /// Also write each joint by name in `/joint_state` (`joints.stance_knee.q_rad`, ...),
     /// for plotting by name. Files grow by about a quarter. Default false.
     pub named_joints: bool,
+    /// The log's time base: `None` (default) stamps each message with the
+    /// simulated time in ns from 0 (viewers then show dates in 1970);
+    /// `Some(start)` with `start + round(t_s · 1e9)`, `start` in ns since the
+    /// Unix epoch (e.g. the wall clock at the run's start, [`unix_now_ns`]).
+    /// Every message keeps its simulated time in its `t_s` field either way.
+    pub log_start_unix_ns: Option<u64>,
 }
 
 impl Default for McapOptions {
     fn default() -> Self {
-        McapOptions { flush_interval_s: DEFAULT_FLUSH_INTERVAL_S, named_joints: false }
+        McapOptions { flush_interval_s: DEFAULT_FLUSH_INTERVAL_S, named_joints: false, log_start_unix_ns: None }
     }
+}
+
+/// The wall clock now, in ns since the Unix epoch (a log's time base).
+pub fn unix_now_ns() -> u64 {
+    let since = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap_or_default();
+    u64::try_from(since.as_nanos()).unwrap_or(u64::MAX)
 }
 
 /// A record's table, its message plan and the channel of each of its topics.
@@ -93,6 +105,8 @@ struct Output<W: Write + Seek> {
     writer: Option<Writer<W>>,
     buf: Vec<u8>,
     chunk_has_data: bool,
+    /// Added to every message's log and publish time (ns): the log's time base.
+    start_ns: u64,
 }
 
 impl<W: Write + Seek> Output<W> {
@@ -102,6 +116,7 @@ impl<W: Write + Seek> Output<W> {
 
     /// Writes the buffer as a message on `channel_id`.
     fn put_buf(&mut self, channel_id: u16, sequence: u32, log_time: u64) -> Result<()> {
+        let log_time = log_time.saturating_add(self.start_ns);
         let header = MessageHeader { channel_id, sequence, log_time, publish_time: log_time };
         let w = self.writer.as_mut().ok_or(LogError::Finished("MCAP"))?;
         w.write_to_known_channel(&header, &self.buf)?;
@@ -195,7 +210,8 @@ impl<W: Write + Seek> McapRecorder<W> {
             .library(format!("icub-sim {} (mcap-rs)", env!("CARGO_PKG_VERSION")))
             .chunk_size(Some(MAX_CHUNK_BYTES));
         let mut writer = options.create(w)?;
-        writer.write_metadata(&Metadata { name: "icub_walk".into(), metadata: file_metadata() })?;
+        let metadata = file_metadata(opts.log_start_unix_ns);
+        writer.write_metadata(&Metadata { name: "icub_walk".into(), metadata })?;
         let samples = Channels::add(&mut writer, sample_table::<6, Contact>())?;
         let events = Channels::add(&mut writer, impact_table())?;
         let summary = add_channel(&mut writer, TOPIC_SUMMARY, None)?;
@@ -203,7 +219,12 @@ impl<W: Write + Seek> McapRecorder<W> {
         writer.flush()?;
         let flush_interval_ns = log_time_ns(interval_s);
         Ok(McapRecorder {
-            out: Output { writer: Some(writer), buf: Vec::with_capacity(1024), chunk_has_data: false },
+            out: Output {
+                writer: Some(writer),
+                buf: Vec::with_capacity(1024),
+                chunk_has_data: false,
+                start_ns: opts.log_start_unix_ns.unwrap_or(0),
+            },
             done: None,
             samples,
             events,
@@ -282,18 +303,29 @@ impl<W: Write + Seek> Recorder for McapRecorder<W> {
     }
 }
 
-/// The file's `icub_walk` metadata record: fixed, so logs stay byte-identical.
-fn file_metadata() -> BTreeMap<String, String> {
-    BTreeMap::from([
+/// The file's `icub_walk` metadata record: fixed for a time base of 0, so logs
+/// stay byte-identical.
+fn file_metadata(log_start_unix_ns: Option<u64>) -> BTreeMap<String, String> {
+    let time = match log_start_unix_ns {
+        None => "log_time = publish_time = simulation time in ns, round(t_s * 1e9)".to_string(),
+        Some(start) => format!(
+            "log_time = publish_time = log_start_unix_ns + round(t_s * 1e9), log_start_unix_ns = {start} (ns since the Unix epoch); t_s in each message is the simulation time"
+        ),
+    };
+    let mut m = BTreeMap::from([
         ("log_format".into(), "icub-walk run log".into()),
         ("log_format_version".into(), LOG_FORMAT_VERSION.into()),
-        ("time".into(), "log_time = publish_time = simulation time in ns, round(t_s * 1e9)".into()),
+        ("time".into(), time),
         ("joint_names".into(), JOINT_NAMES.join(",")),
         (
             "frame".into(),
             "world: origin at the first stance ankle, x forward, z up; joints: docs/conventions.md".into(),
         ),
-    ])
+    ]);
+    if let Some(start) = log_start_unix_ns {
+        m.insert("log_start_unix_ns".into(), start.to_string());
+    }
+    m
 }
 
 // ---------------------------------------------------------------------------

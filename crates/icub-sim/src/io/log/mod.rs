@@ -55,7 +55,7 @@ pub mod mcap;
 pub mod summary;
 
 pub use self::csv::{CsvRecorder, read_csv_impacts, read_csv_samples};
-pub use self::mcap::{McapOptions, McapRecorder, read_mcap};
+pub use self::mcap::{McapOptions, McapRecorder, read_mcap, unix_now_ns};
 pub use self::summary::{LateralSummaryMsg, OutcomeMsg, SummaryMsg, parse_validity, validity_name};
 pub use crate::record::LogError;
 pub use crate::record::tables::{
