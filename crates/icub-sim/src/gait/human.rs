@@ -238,26 +238,29 @@ impl HumanGaitOptions {
     /// The record these options name: Winter's, or `data` read from
     /// `base_dir` (the scenario file's folder; the working directory if `None`).
     pub fn record(&self, base_dir: Option<&std::path::Path>) -> Result<GaitRecord, HumanGaitError> {
-        let Some(file) = &self.data else {
+        let Some(shown) = self.data_path(base_dir) else {
             if self.columns != GaitColumns::default() {
                 return Err(HumanGaitError::ColumnsWithoutData);
             }
             return Ok(GaitRecord::winter());
         };
-        let path = base_dir.map_or_else(|| std::path::PathBuf::from(file), |d| d.join(file));
-        let shown = path.display().to_string();
-        let text = std::fs::read_to_string(&path)
+        let text = std::fs::read_to_string(&shown)
             .map_err(|e| HumanGaitError::Io { path: shown.clone(), message: e.to_string() })?;
-        GaitRecord::from_csv(&text, &self.columns)
-            .map_err(|source| HumanGaitError::File { path: shown, source: Box::new(source) })
+        GaitRecord::from_csv(&text, &self.columns).map_err(|e| in_file(&shown, e))
+    }
+
+    /// The data file as read from `base_dir`; `None` for Winter's record.
+    fn data_path(&self, base_dir: Option<&std::path::Path>) -> Option<String> {
+        let file = self.data.as_deref()?;
+        Some(base_dir.map_or_else(|| std::path::PathBuf::from(file), |d| d.join(file)).display().to_string())
     }
 
     /// The stride these options make of the record, starting at its first sample's state.
     pub fn build(&self, base_dir: Option<&std::path::Path>) -> Result<GaitStart, GaitError> {
         let record = self.record(base_dir)?;
-        let g = HumanGait::from_record(&record, self.clone()).map_err(|source| match &self.data {
-            Some(file) => HumanGaitError::File { path: file.clone(), source: Box::new(source) },
-            None => source,
+        let g = HumanGait::from_record(&record, self.clone()).map_err(|e| match self.data_path(base_dir) {
+            Some(p) => in_file(&p, e),
+            None => e,
         })?;
         let (q0, qd0) = g.initial_state();
         Ok(GaitStart { reference: Box::new(g), q0, qd0 })
@@ -271,6 +274,11 @@ impl HumanGaitOptions {
             _ => Err(HumanGaitError::NoStrideRows),
         }
     }
+}
+
+/// A data file's error, with the file's path in front.
+fn in_file(path: &str, source: HumanGaitError) -> HumanGaitError {
+    HumanGaitError::File { path: path.to_string(), source: Box::new(source) }
 }
 
 impl Default for HumanGaitOptions {
