@@ -66,17 +66,24 @@ fn a_sweep_without_a_terminal_prints_progress_lines_and_the_same_rows() {
     assert!(quiet.stderr.is_empty(), "--quiet: {}", String::from_utf8_lossy(&quiet.stderr));
     assert_eq!(rows.lines().count(), 11, "{rows}");
 
-    // A line after every sample (--progress-every 0), and the complete one last.
-    let (every, rows_every) = run(&dir, "every", &["--threads", "2", "--progress-every", "0"]);
+    // A line after every sample (--progress-every 0), and the complete one last: one
+    // worker writes every line.
+    let (every, rows_every) = run(&dir, "every", &["--threads", "1", "--progress-every", "0"]);
     assert_eq!(rows_every, rows, "progress lines change no row");
     let err = String::from_utf8(every.stderr).unwrap();
+    let lines: Vec<_> = err.lines().map(count_of).collect();
+    let want: Vec<_> = (1..10).map(|n| (n, false)).chain([(10, true)]).collect();
+    assert_eq!(lines, want, "{err}");
+    assert!(!err.contains('\r') && !err.contains('\u{1b}'), "no bar drawn: {err:?}");
+    // Two workers may skip a line when they finish together (neither waits for the
+    // other to write); the counts still only go up and the complete line comes last.
+    let (two, rows_two) = run(&dir, "two", &["--threads", "2", "--progress-every", "0"]);
+    assert_eq!(rows_two, rows);
+    let err = String::from_utf8(two.stderr).unwrap();
     let lines: Vec<_> = err.lines().map(count_of).collect();
     assert_eq!(lines.last(), Some(&(10, true)), "{err}");
     assert!(lines[..lines.len() - 1].iter().all(|&(n, complete)| !complete && (1..10).contains(&n)), "{err}");
     assert!(lines.windows(2).all(|w| w[0].0 < w[1].0), "counts go up: {err}");
-    // Two workers may skip a line when they finish together, not most of them.
-    assert!(lines.len() >= 5, "{err}");
-    assert!(!err.contains('\r') && !err.contains('\u{1b}'), "no bar drawn: {err:?}");
 
     // Default: a line every 5 s, so this short sweep writes only the complete line.
     let (default, rows_default) = run(&dir, "default", &["--threads", "1"]);
